@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests: one executable for the whole directory, each test registered with CTest.
+file(GLOB AMBD_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(ambd_unit_tests ${AMBD_UNIT_TESTS})
+target_link_libraries(ambd_unit_tests PRIVATE ambd_daemon ambd_warnings GTest::gtest_main)
+gtest_discover_tests(ambd_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Integration tests: drive the real `ambd` binary and the simulator end to end.
+file(GLOB AMBD_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
+if(AMBD_INTEGRATION_TESTS)
+  add_executable(ambd_integration_tests ${AMBD_INTEGRATION_TESTS})
+  target_link_libraries(ambd_integration_tests PRIVATE ambd_daemon ambd_warnings GTest::gtest_main)
+  target_compile_definitions(ambd_integration_tests PRIVATE AMBD_BINARY="$<TARGET_FILE:ambd>")
+  add_dependencies(ambd_integration_tests ambd)
+  gtest_discover_tests(ambd_integration_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_subdirectory(bench)
+endif()
