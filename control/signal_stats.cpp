@@ -1,0 +1,26 @@
+#include "control/signal_stats.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace ambd::control {
+
+double peak_abs(std::span<const double> signal) noexcept {
+  if (signal.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double peak = 0.0;
+  for (const double x : signal) {
+    // std::max would let a NaN vanish depending on where it sits.
+    if (std::isnan(x)) return std::numeric_limits<double>::quiet_NaN();
+    peak = std::fmax(peak, std::abs(x));
+  }
+  return peak;
+}
+
+double rms(std::span<const double> signal) noexcept {
+  if (signal.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum_sq = 0.0;
+  for (const double x : signal) sum_sq += x * x;
+  return std::sqrt(sum_sq / static_cast<double>(signal.size()));
+}
+
+}  // namespace ambd::control
