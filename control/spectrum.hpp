@@ -24,8 +24,9 @@ struct AmplitudeSpectrum {
 /// gain is exactly 0.5; the scaling 2 |X_k| / sum(w) (|X_k| / sum(w) for DC and, N even, the
 /// Nyquist bin) makes a sinusoid A cos(2 pi f t + phi) with f on a bin read exactly A. A tone
 /// between bins reads low by the Hann scalloping loss, at most 1.42 dB half-way between bins.
-/// For broadband signals, sum(amplitude^2 / 2) over the bins is 1.5 (the Hann equivalent noise
-/// bandwidth in bins) times the mean square of the record.
+/// For white noise the expected sum(amplitude^2 / 2) over the bins is 1.5 (the Hann equivalent
+/// noise bandwidth in bins) times its variance; for any record, Parseval holds exactly for the
+/// windowed samples (tested).
 /// Cost: kissfft takes about N times N's largest prime factor; pick smooth lengths (a power
 /// of two, 2^a 3^b 5^c): 20 000 samples take 1 ms, the prime 19 997 over a second.
 /// Fewer than 2 samples give an empty spectrum. Throws std::invalid_argument unless
@@ -33,8 +34,9 @@ struct AmplitudeSpectrum {
 [[nodiscard]] AmplitudeSpectrum amplitude_spectrum(std::span<const double> signal,
                                                    double sample_rate_hz);
 
-/// Fewest whole revolutions harmonics() accepts: below it the Hann main lobe (+-2 bins) of
-/// one harmonic reaches into the next-lower order's bin.
+/// Fewest whole revolutions harmonics() accepts. With n_rev revolutions, neighbouring orders
+/// (and order 1 and DC) are n_rev bins apart; from 4 on, their Hann main lobes (+-2 bins) do
+/// not overlap.
 inline constexpr std::size_t kMinHarmonicRevolutions = 4;
 
 enum class HarmonicStatus {
@@ -50,7 +52,7 @@ struct HarmonicComponent {
   double frequency_hz = 0.0;  ///< order * rotor_hz
   double amplitude = 0.0;     ///< single-sided peak amplitude, signal unit; NaN if unmeasured
   double phase_rad = 0.0;     ///< phase of the cosine at the first analysed sample; NaN likewise
-  double bin_offset = 0.0;    ///< exact bin position of the harmonic minus the bin read
+  double bin_offset = 0.0;    ///< exact bin position of the harmonic minus the bin read; NaN too
 };
 
 struct HarmonicAmplitudes {
