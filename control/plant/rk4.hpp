@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "control/plant/stage_phasors.hpp"
+
 namespace ambd::plant {
 
 /// The largest default sub-step [s]. The stiffest dynamics of the built-in plants are the
@@ -19,7 +21,8 @@ inline constexpr double kDefaultMaxSubStep_s = 25e-6;
 /// Sub-steps per control period so that no sub-step exceeds kDefaultMaxSubStep_s.
 [[nodiscard]] inline int default_sub_steps(double control_period_s) noexcept {
   const double n = std::ceil(control_period_s / kDefaultMaxSubStep_s - 1e-9);
-  return n < 1.0 ? 1 : static_cast<int>(n);
+  if (n < 1.0) return 1;
+  return n > kMaxSubSteps ? kMaxSubSteps : static_cast<int>(n);
 }
 
 /// RK4 over a state of N doubles. The derivative is a callable
@@ -32,7 +35,9 @@ class Rk4 {
  public:
   using State = Eigen::Matrix<double, N, 1>;
 
-  explicit Rk4(int sub_steps = 1) noexcept : sub_steps_(sub_steps < 1 ? 1 : sub_steps) {}
+  /// sub_steps is clamped to [1, kMaxSubSteps].
+  explicit Rk4(int sub_steps = 1) noexcept
+      : sub_steps_(sub_steps < 1 ? 1 : (sub_steps > kMaxSubSteps ? kMaxSubSteps : sub_steps)) {}
 
   [[nodiscard]] int sub_steps() const noexcept { return sub_steps_; }
 

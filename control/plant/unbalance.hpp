@@ -20,18 +20,29 @@ class Unbalance {
  public:
   Unbalance() = default;
   explicit Unbalance(const UnbalanceParams& params) noexcept
-      : me_kg_m_(params.mass_kg * params.eccentricity_m), phase_rad_(params.phase_rad) {}
+      : me_kg_m_(params.mass_kg * params.eccentricity_m),
+        cos_phase_(std::cos(params.phase_rad)),
+        sin_phase_(std::sin(params.phase_rad)) {}
 
   /// Real-time safe. Force on the rotor [N] at rotor angle angle_rad and speed omega_rad_s.
   [[nodiscard]] Eigen::Vector2d force_N(double angle_rad, double omega_rad_s) const noexcept {
+    return force_N(Eigen::Vector2d(std::cos(angle_rad), std::sin(angle_rad)), omega_rad_s);
+  }
+
+  /// Real-time safe. The same from the angle's phasor (cos angle, sin angle), e.g. from
+  /// StagePhasors, without trigonometry.
+  [[nodiscard]] Eigen::Vector2d force_N(const Eigen::Vector2d& angle_phasor,
+                                        double omega_rad_s) const noexcept {
     const double amplitude_N = me_kg_m_ * omega_rad_s * omega_rad_s;
-    const double a = angle_rad + phase_rad_;
-    return {amplitude_N * std::cos(a), amplitude_N * std::sin(a)};
+    const double c = angle_phasor.x() * cos_phase_ - angle_phasor.y() * sin_phase_;
+    const double s = angle_phasor.y() * cos_phase_ + angle_phasor.x() * sin_phase_;
+    return {amplitude_N * c, amplitude_N * s};
   }
 
  private:
   double me_kg_m_ = 0.0;
-  double phase_rad_ = 0.0;
+  double cos_phase_ = 1.0;
+  double sin_phase_ = 0.0;
 };
 
 }  // namespace ambd::plant

@@ -11,6 +11,7 @@
 #include "control/plant/rotor_kinematics.hpp"
 #include "control/plant/runout.hpp"
 #include "control/plant/sensor.hpp"
+#include "control/plant/stage_phasors.hpp"
 #include "control/plant/touchdown_bearing.hpp"
 #include "control/plant/unbalance.hpp"
 
@@ -42,6 +43,22 @@ TEST(Rk4, DefaultSubStepsResolveTenKilohertz) {
   EXPECT_EQ(default_sub_steps(1e-4), 4);
   EXPECT_EQ(default_sub_steps(2e-4), 8);
   EXPECT_EQ(default_sub_steps(1e-6), 1);
+  EXPECT_EQ(default_sub_steps(1.0), kMaxSubSteps);
+  EXPECT_EQ(Rk4<2>(1000).sub_steps(), kMaxSubSteps);
+}
+
+TEST(StagePhasors, MatchTrigonometryAtEveryStageTime) {
+  StagePhasors p;
+  const double angle0 = 5.9;
+  const double omega = 2.0 * kPi * 400.0;
+  const int n = 4;
+  const double h = 1e-4 / n;
+  p.prepare(angle0, omega, h, n);
+  for (int k = 0; k <= 2 * n; ++k) {
+    const double tau = k * 0.5 * h;
+    EXPECT_NEAR(p.at(tau).x(), std::cos(angle0 + omega * tau), 1e-14);
+    EXPECT_NEAR(p.at(tau).y(), std::sin(angle0 + omega * tau), 1e-14);
+  }
 }
 
 TEST(Amplifier, FirstOrderLagReachesOneMinusOneOverE) {
@@ -160,6 +177,9 @@ TEST(Unbalance, AmplitudeIsMeOmegaSquaredYLagsX) {
     EXPECT_NEAR(f.x(), amplitude * std::cos(angle + phase), 1e-12 * amplitude);
     // y lags x by 90 degrees: f_y(angle) = f_x(angle - pi/2).
     EXPECT_NEAR(f.y(), u.force_N(angle - kPi / 2.0, omega).x(), 1e-12 * amplitude);
+    const Eigen::Vector2d from_phasor =
+        u.force_N(Eigen::Vector2d(std::cos(angle), std::sin(angle)), omega);
+    EXPECT_NEAR((from_phasor - f).norm(), 0.0, 1e-12 * amplitude);
   }
 }
 
