@@ -1,0 +1,149 @@
+#include "control/plant/point_mass_plant.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ambd::plant {
+namespace {
+
+void require_positive(double v, const char* what) {
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string(what) + " must be positive and finite");
+  }
+}
+
+void require_finite(double v, const char* what) {
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be finite");
+}
+
+const PointMassParams& checked(const PointMassParams& p) {
+  require_positive(p.mass_kg, "mass_kg");
+  require_finite(p.k_x_N_m, "k_x_N_m");
+  require_finite(p.k_i_N_A, "k_i_N_A");
+  require_finite(p.gravity_m_s2, "gravity_m_s2");
+  require_positive(p.amplifier.time_constant_s, "amplifier.time_constant_s");
+  require_positive(p.amplifier.current_limit_A, "amplifier.current_limit_A");
+  require_positive(p.touchdown.clearance_m, "touchdown.clearance_m");
+  require_positive(p.touchdown.slip_speed_m_s, "touchdown.slip_speed_m_s");
+  if (p.sub_steps < 1 || p.sub_steps > kMaxSubSteps) {
+    throw std::invalid_argument("sub_steps must be in [1, " + std::to_string(kMaxSubSteps) + "]");
+  }
+  return p;
+}
+
+}  // namespace
+
+PointMassPlant::PointMassPlant(const PointMassParams& params, std::uint64_t seed)
+    : params_(checked(params)),
+      inv_mass_per_kg_(1.0 / params.mass_kg),
+      amplifier_(params.amplifier),
+      touchdown_(params.touchdown),
+      unbalance_(UnbalanceParams{params.mass_kg, params.unbalance_eccentricity_m,
+                                 params.unbalance_phase_rad}),
+      sensor_(Runout(params.runout), params.noise, seed),
+      rk4_(params.sub_steps) {
+  place_rotor(0.0, -params.touchdown.clearance_m);
+}
+
+void PointMassPlant::place_rotor(double x_m, double y_m, double vx_m_s, double vy_m_s) noexcept {
+  state_ << x_m, y_m, vx_m_s, vy_m_s, 0.0, 0.0;
+  counter_ = ContactCounter(params_.touchdown.clearance_m, params_.touchdown.rearm_gap_m,
+                            std::hypot(x_m, y_m));
+  finite_ = state_.allFinite();
+}
+
+void PointMassPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
+  if (finite_) advance_state(dt_s, current_ref_A);
+  // Time and angle go on after a divergence, so a run to a fixed end time still ends.
+  kinematics_.advance(dt_s);
+  time_s_ += dt_s;
+}
+
+void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
+  const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
+  const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);
+  const double omega = kinematics_.omega_rad_s();
+  const double k_x = params_.k_x_N_m;
+  const double k_i = params_.k_i_N_A;
+  const double g = params_.gravity_m_s2;
+  phasors_.prepare(kinematics_.angle_rad(), omega, dt_s / rk4_.sub_steps(), rk4_.sub_steps());
+
+  auto derivative = [&](double tau_s, const State& s, State& ds) noexcept {
+    const Eigen::Vector2d pos = s.segment<2>(0);
+    const Eigen::Vector2d vel = s.segment<2>(2);
+    const Eigen::Vector2d f_u = unbalance_.force_N(phasors_.at(tau_s), omega);
+    const ContactForce contact = touchdown_.force(pos, vel, omega);
+    ds(0) = s(2);
+    ds(1) = s(3);
+    ds(2) = (k_x * s(0) + k_i * s(4) + f_u.x() + contact.force_N.x()) * inv_mass_per_kg_;
+    ds(3) = (k_x * s(1) + k_i * s(5) + f_u.y() + contact.force_N.y()) * inv_mass_per_kg_ - g;
+    ds(4) = amplifier_.current_rate_A_s(s(4), ref_x_A);
+    ds(5) = amplifier_.current_rate_A_s(s(5), ref_y_A);
+  };
+  auto after_sub_step = [&](State& s, double) noexcept {
+    s(4) = amplifier_.limit_current(s(4));
+    s(5) = amplifier_.limit_current(s(5));
+    counter_.update(std::sqrt(s(0) * s(0) + s(1) * s(1)));
+  };
+
+  const State before = state_;
+  rk4_.advance(derivative, dt_s, state_, after_sub_step);
+  if (!state_.allFinite()) {
+    // Keep the last finite state so nothing non-finite leaves; the run is flagged diverged.
+    state_ = before;
+    finite_ = false;
+  }
+}
+
+control::Measurement PointMassPlant::sample() noexcept {
+  control::Measurement m;
+  const double angle = kinematics_.angle_rad();
+  const Eigen::Vector2d x = sensor_.displacement_m(state_.segment<2>(0), angle);
+  const Eigen::Vector2d i = sensor_.current_A(state_.segment<2>(4));
+  m.displacement_m[0] = x.x();
+  m.displacement_m[1] = x.y();
+  m.current_A[0] = i.x();
+  m.current_A[1] = i.y();
+  m.angle_rad = angle;
+  m.speed_hz = kinematics_.speed_hz();
+  m.once_per_rev = kinematics_.take_once_per_rev();
+  return m;
+}
+
+void PointMassPlant::signals(std::span<double> out) const noexcept {
+  if (out.size() != signal_names_.size()) return;
+  const ContactForce contact =
+      touchdown_.force(state_.segment<2>(0), state_.segment<2>(2), kinematics_.omega_rad_s());
+  for (int a = 0; a < 2; ++a) {
+    const auto k = static_cast<std::size_t>(a);
+    out[0 + k] = state_(a);
+    out[2 + k] = state_(4 + a);
+    out[4 + k] = params_.k_x_N_m * state_(a) + params_.k_i_N_A * state_(4 + a);
+    out[6 + k] = contact.force_N(a);
+  }
+}
+
+LinearModel PointMassPlant::linearised(double /*speed_hz*/) const {
+  LinearModel lm;
+  lm.a = Eigen::MatrixXd::Zero(kStates, kStates);
+  lm.b = Eigen::MatrixXd::Zero(kStates, 2);
+  lm.c = Eigen::MatrixXd::Zero(2, kStates);
+  lm.d = Eigen::MatrixXd::Zero(2, 2);
+  const double m = params_.mass_kg;
+  const double inv_tau = 1.0 / params_.amplifier.time_constant_s;
+  for (int a = 0; a < 2; ++a) {
+    lm.a(a, 2 + a) = 1.0;
+    lm.a(2 + a, a) = params_.k_x_N_m / m;
+    lm.a(2 + a, 4 + a) = params_.k_i_N_A / m;
+    lm.a(4 + a, 4 + a) = -inv_tau;
+    lm.b(4 + a, a) = inv_tau;
+    lm.c(a, a) = 1.0;
+  }
+  lm.state_names = {"x [m]", "y [m]", "x' [m/s]", "y' [m/s]", "i_x [A]", "i_y [A]"};
+  lm.input_names = {"i_ref_x [A]", "i_ref_y [A]"};
+  lm.output_names = {"x [m]", "y [m]"};
+  return lm;
+}
+
+}  // namespace ambd::plant

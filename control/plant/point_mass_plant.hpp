@@ -1,0 +1,111 @@
+#pragma once
+// Model A: paper A's single bearing plane. A point mass in x and y on a linearised magnetic
+// bearing, with amplifiers, a touchdown bearing, unbalance, gravity and sensors with runout
+// and noise.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "control/plant/amplifier.hpp"
+#include "control/plant/contact_counter.hpp"
+#include "control/plant/linear_model.hpp"
+#include "control/plant/plant.hpp"
+#include "control/plant/rk4.hpp"
+#include "control/plant/rotor_kinematics.hpp"
+#include "control/plant/runout.hpp"
+#include "control/plant/sensor.hpp"
+#include "control/plant/stage_phasors.hpp"
+#include "control/plant/touchdown_bearing.hpp"
+#include "control/plant/unbalance.hpp"
+
+namespace ambd::plant {
+
+/// Defaults are paper A's values (Table 1) and the assumptions of config/plants/paper_a.json.
+struct PointMassParams {
+  double mass_kg = 25.98;
+  /// Displacement stiffness in f = k_x x + k_i i (paper A eq (2)); positive: unstable [N/m].
+  double k_x_N_m = 2.8e6;
+  double k_i_N_A = 416.0;      ///< current stiffness [N/A]
+  double gravity_m_s2 = 9.81;  ///< acts along -y
+  AmplifierParams amplifier;
+  TouchdownParams touchdown;
+  double unbalance_eccentricity_m = 0.0;
+  double unbalance_phase_rad = 0.0;
+  std::vector<RunoutHarmonic> runout;
+  SensorNoiseParams noise;
+  int sub_steps = 4;  ///< RK4 sub-steps per step() (see kDefaultMaxSubStep_s)
+};
+
+/// m x'' = k_x x + k_i i_x + f_u,x + f_c,x
+/// m y'' = k_x y + k_i i_y + f_u,y + f_c,y - m g
+/// i' = (i_ref - i) / tau, limited; f_u the unbalance, f_c the touchdown ring.
+/// State [x, y, x', y', i_x, i_y]. Axes {"x", "y"}. The rotor starts resting on the ring at
+/// y = -clearance, at rest, with zero coil current.
+///
+/// Signals, per axis a in {x, y}: "<a>_true" [m]; "i_<a>" coil current [A]; "f_<a>" =
+/// k_x a + k_i i_a [N], the magnetic force of the bearing on the rotor, positive along +a
+/// (the housing carries the equal and opposite reaction; spectra are the same);
+/// "f_contact_<a>" force of the touchdown ring on the rotor [N].
+class PointMassPlant final : public Plant, public Linearisable {
+ public:
+  static constexpr int kStates = 6;
+  using State = Eigen::Matrix<double, kStates, 1>;
+
+  /// Throws std::invalid_argument for non-physical parameters (construction time).
+  PointMassPlant(const PointMassParams& params, std::uint64_t seed);
+
+  /// Places the rotor (before the first step; also re-arms the contact counter from there
+  /// and clears the count).
+  void place_rotor(double x_m, double y_m, double vx_m_s = 0.0, double vy_m_s = 0.0) noexcept;
+
+  [[nodiscard]] std::size_t axes() const noexcept override { return 2; }
+  [[nodiscard]] std::span<const std::string> axis_names() const noexcept override {
+    return axis_names_;
+  }
+  void set_speed_hz(double speed_hz) noexcept override { kinematics_.set_speed_hz(speed_hz); }
+  /// Real-time safe. Once the state has gone non-finite it stays at the last finite state
+  /// (finite() is false) while time and angle go on.
+  void step(double dt_s, const AxisArray& current_ref_A) noexcept override;
+  /// Real-time safe.
+  [[nodiscard]] control::Measurement sample() noexcept override;
+  [[nodiscard]] std::span<const std::string> signal_names() const noexcept override {
+    return signal_names_;
+  }
+  /// Real-time safe.
+  void signals(std::span<double> out) const noexcept override;
+  [[nodiscard]] int touchdowns() const noexcept override { return counter_.count(); }
+  [[nodiscard]] bool finite() const noexcept override { return finite_; }
+  [[nodiscard]] double time_s() const noexcept override { return time_s_; }
+
+  /// States [x, y, x', y', i_x, i_y]; inputs i_ref_x, i_ref_y; outputs x, y. Speed-free.
+  [[nodiscard]] LinearModel linearised(double speed_hz) const override;
+
+  [[nodiscard]] const State& state() const noexcept { return state_; }
+  [[nodiscard]] const PointMassParams& params() const noexcept { return params_; }
+  [[nodiscard]] int sub_steps() const noexcept { return rk4_.sub_steps(); }
+
+ private:
+  void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept;
+
+  PointMassParams params_;
+  double inv_mass_per_kg_;
+  Amplifier amplifier_;
+  TouchdownBearing touchdown_;
+  Unbalance unbalance_;
+  Sensor sensor_;
+  RotorKinematics kinematics_;
+  Rk4<kStates> rk4_;
+  StagePhasors phasors_;
+  ContactCounter counter_;
+  State state_ = State::Zero();
+  double time_s_ = 0.0;
+  bool finite_ = true;
+  std::array<std::string, 2> axis_names_{"x", "y"};
+  std::array<std::string, 8> signal_names_{"x_true", "y_true", "i_x",         "i_y",
+                                           "f_x",    "f_y",    "f_contact_x", "f_contact_y"};
+};
+
+}  // namespace ambd::plant
