@@ -1,0 +1,233 @@
+#include "control/plant/rigid_rotor_plant.hpp"
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+
+namespace ambd::plant {
+namespace {
+
+void require_positive(double v, const char* what) {
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(std::string(what) + " must be positive and finite");
+  }
+}
+
+void require_finite(double v, const char* what) {
+  if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be finite");
+}
+
+const RigidRotorParams& checked(const RigidRotorParams& p) {
+  require_positive(p.mass_kg, "mass_kg");
+  require_positive(p.transverse_inertia_kg_m2, "transverse_inertia_kg_m2");
+  require_positive(p.polar_inertia_kg_m2, "polar_inertia_kg_m2");
+  require_positive(p.bearing_offset_m, "bearing_offset_m");
+  require_positive(p.sensor_offset_m, "sensor_offset_m");
+  require_positive(p.touchdown_offset_m, "touchdown_offset_m");
+  for (const auto& b : p.bearings) {
+    require_finite(b.k_x_N_m, "bearing k_x_N_m");
+    require_finite(b.k_i_N_A, "bearing k_i_N_A");
+  }
+  require_finite(p.gravity_m_s2, "gravity_m_s2");
+  require_positive(p.amplifier.time_constant_s, "amplifier.time_constant_s");
+  require_positive(p.amplifier.current_limit_A, "amplifier.current_limit_A");
+  require_positive(p.touchdown.clearance_m, "touchdown.clearance_m");
+  require_positive(p.touchdown.slip_speed_m_s, "touchdown.slip_speed_m_s");
+  if (p.sub_steps < 1 || p.sub_steps > kMaxSubSteps) {
+    throw std::invalid_argument("sub_steps must be in [1, " + std::to_string(kMaxSubSteps) + "]");
+  }
+  return p;
+}
+
+// The half-mass unbalance of plane A (sign +1) or B (sign -1): static plus or minus couple.
+Unbalance plane_unbalance(const RigidRotorParams& p, double sign) {
+  const std::complex<double> e = std::polar(p.unbalance_eccentricity_m, p.unbalance_phase_rad) +
+                                 sign * std::polar(p.couple_eccentricity_m, p.couple_phase_rad);
+  return Unbalance(UnbalanceParams{0.5 * p.mass_kg, std::abs(e), std::arg(e)});
+}
+
+}  // namespace
+
+RigidRotorPlant::RigidRotorPlant(const RigidRotorParams& params, std::uint64_t seed)
+    : params_(checked(params)),
+      inv_mass_per_kg_(1.0 / params.mass_kg),
+      inv_jr_(1.0 / params.transverse_inertia_kg_m2),
+      amplifier_(params.amplifier),
+      touchdown_(params.touchdown),
+      unbalance_{plane_unbalance(params, 1.0), plane_unbalance(params, -1.0)},
+      sensors_{Sensor(Runout(params.runout), params.noise, seed),
+               Sensor(Runout(params.runout), params.noise, derived_seed(seed, 1))},
+      rk4_(params.sub_steps) {
+  place_rotor(Eigen::Vector4d(0.0, -params.touchdown.clearance_m, 0.0, 0.0),
+              Eigen::Vector4d::Zero());
+}
+
+void RigidRotorPlant::place_rotor(const Eigen::Vector4d& position,
+                                  const Eigen::Vector4d& velocity) noexcept {
+  state_.setZero();
+  state_.segment<4>(0) = position;
+  state_.segment<4>(4) = velocity;
+  const double l = params_.touchdown_offset_m;
+  counters_[0] = ContactCounter(params_.touchdown.clearance_m, params_.touchdown.rearm_gap_m,
+                                at_plane(state_, l).norm());
+  counters_[1] = ContactCounter(params_.touchdown.clearance_m, params_.touchdown.rearm_gap_m,
+                                at_plane(state_, -l).norm());
+  finite_ = state_.allFinite();
+}
+
+void RigidRotorPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
+  if (finite_) advance_state(dt_s, current_ref_A);
+  // Time and angle go on after a divergence, so a run to a fixed end time still ends.
+  kinematics_.advance(dt_s);
+  time_s_ += dt_s;
+}
+
+void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
+  std::array<double, 4> ref_A{};
+  for (std::size_t k = 0; k < 4; ++k) ref_A[k] = amplifier_.limit_reference(current_ref_A[k]);
+  const double omega = kinematics_.omega_rad_s();
+  const double gyro = params_.polar_inertia_kg_m2 * omega;
+  const double l_m = params_.bearing_offset_m;
+  const double l_td = params_.touchdown_offset_m;
+  const BearingCoefficients& bA = params_.bearings[0];
+  const BearingCoefficients& bB = params_.bearings[1];
+  const double g = params_.gravity_m_s2;
+  phasors_.prepare(kinematics_.angle_rad(), omega, dt_s / rk4_.sub_steps(), rk4_.sub_steps());
+
+  auto derivative = [&](double tau_s, const State& s, State& ds) noexcept {
+    const Eigen::Vector2d& phasor = phasors_.at(tau_s);
+    const Eigen::Vector2d iA(s(8), s(9));
+    const Eigen::Vector2d iB(s(10), s(11));
+    const Eigen::Vector2d fA =
+        bA.k_x_N_m * at_plane(s, l_m) + bA.k_i_N_A * iA + unbalance_[0].force_N(phasor, omega);
+    const Eigen::Vector2d fB =
+        bB.k_x_N_m * at_plane(s, -l_m) + bB.k_i_N_A * iB + unbalance_[1].force_N(phasor, omega);
+    const Eigen::Vector2d cA =
+        touchdown_.force(at_plane(s, l_td), velocity_at_plane(s, l_td), omega).force_N;
+    const Eigen::Vector2d cB =
+        touchdown_.force(at_plane(s, -l_td), velocity_at_plane(s, -l_td), omega).force_N;
+    const Eigen::Vector2d force = fA + fB + cA + cB;
+    const Eigen::Vector2d moment = l_m * (fA - fB) + l_td * (cA - cB);  // sum z F
+    ds.segment<4>(0) = s.segment<4>(4);
+    ds(4) = force.x() * inv_mass_per_kg_;
+    ds(5) = force.y() * inv_mass_per_kg_ - g;
+    ds(6) = (moment.x() - gyro * s(7)) * inv_jr_;
+    ds(7) = (moment.y() + gyro * s(6)) * inv_jr_;
+    for (int k = 0; k < 4; ++k) {
+      ds(8 + k) = amplifier_.current_rate_A_s(s(8 + k), ref_A[static_cast<std::size_t>(k)]);
+    }
+  };
+  auto after_sub_step = [&](State& s, double) noexcept {
+    for (int k = 8; k < 12; ++k) s(k) = amplifier_.limit_current(s(k));
+    counters_[0].update(at_plane(s, l_td).norm());
+    counters_[1].update(at_plane(s, -l_td).norm());
+  };
+
+  const State before = state_;
+  rk4_.advance(derivative, dt_s, state_, after_sub_step);
+  if (!state_.allFinite()) {
+    // Keep the last finite state so nothing non-finite leaves; the run is flagged diverged.
+    state_ = before;
+    finite_ = false;
+  }
+}
+
+control::Measurement RigidRotorPlant::sample() noexcept {
+  control::Measurement m;
+  const double angle = kinematics_.angle_rad();
+  const double l_s = params_.sensor_offset_m;
+  for (std::size_t plane = 0; plane < 2; ++plane) {
+    const double z = plane == 0 ? l_s : -l_s;
+    const Eigen::Vector2d x = sensors_[plane].displacement_m(at_plane(state_, z), angle);
+    const Eigen::Vector2d i = sensors_[plane].current_A(state_.segment<2>(8 + 2 * plane));
+    m.displacement_m[2 * plane] = x.x();
+    m.displacement_m[2 * plane + 1] = x.y();
+    m.current_A[2 * plane] = i.x();
+    m.current_A[2 * plane + 1] = i.y();
+  }
+  m.angle_rad = angle;
+  m.speed_hz = kinematics_.speed_hz();
+  m.once_per_rev = kinematics_.take_once_per_rev();
+  return m;
+}
+
+void RigidRotorPlant::signals(std::span<double> out) const noexcept {
+  if (out.size() != signal_names_.size()) return;
+  const double omega = kinematics_.omega_rad_s();
+  for (std::size_t plane = 0; plane < 2; ++plane) {
+    const double sign = plane == 0 ? 1.0 : -1.0;
+    const Eigen::Vector2d sensed = at_plane(state_, sign * params_.sensor_offset_m);
+    const Eigen::Vector2d i = state_.segment<2>(8 + 2 * plane);
+    const BearingCoefficients& b = params_.bearings[plane];
+    const Eigen::Vector2d f =
+        b.k_x_N_m * at_plane(state_, sign * params_.bearing_offset_m) + b.k_i_N_A * i;
+    const double z_td = sign * params_.touchdown_offset_m;
+    const Eigen::Vector2d c =
+        touchdown_.force(at_plane(state_, z_td), velocity_at_plane(state_, z_td), omega).force_N;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::size_t axis = 2 * plane + k;
+      out[axis] = sensed(static_cast<Eigen::Index>(k));
+      out[4 + axis] = i(static_cast<Eigen::Index>(k));
+      out[8 + axis] = f(static_cast<Eigen::Index>(k));
+      out[12 + axis] = c(static_cast<Eigen::Index>(k));
+    }
+  }
+}
+
+LinearModel RigidRotorPlant::linearised(double speed_hz) const {
+  LinearModel lm;
+  lm.a = Eigen::MatrixXd::Zero(kStates, kStates);
+  lm.b = Eigen::MatrixXd::Zero(kStates, 4);
+  lm.c = Eigen::MatrixXd::Zero(4, kStates);
+  lm.d = Eigen::MatrixXd::Zero(4, 4);
+  const double m = params_.mass_kg;
+  const double jr = params_.transverse_inertia_kg_m2;
+  const double gyro = params_.polar_inertia_kg_m2 * 2.0 * std::numbers::pi * speed_hz;
+  const double l = params_.bearing_offset_m;
+  const double kA = params_.bearings[0].k_x_N_m;
+  const double kB = params_.bearings[1].k_x_N_m;
+  const double kiA = params_.bearings[0].k_i_N_A;
+  const double kiB = params_.bearings[1].k_i_N_A;
+  const double inv_tau = 1.0 / params_.amplifier.time_constant_s;
+  for (int k = 0; k < 4; ++k) lm.a(k, 4 + k) = 1.0;
+  // Direction d = 0 (x, slope a) and d = 1 (y, slope b): the same stiffness structure.
+  for (int d = 0; d < 2; ++d) {
+    const int trans = d;     // x or y
+    const int tilt = 2 + d;  // a or b
+    const int iA = 8 + d;    // i_xA or i_yA
+    const int iB = 10 + d;   // i_xB or i_yB
+    lm.a(4 + trans, trans) = (kA + kB) / m;
+    lm.a(4 + trans, tilt) = l * (kA - kB) / m;
+    lm.a(4 + tilt, trans) = l * (kA - kB) / jr;
+    lm.a(4 + tilt, tilt) = l * l * (kA + kB) / jr;
+    lm.a(4 + trans, iA) = kiA / m;
+    lm.a(4 + trans, iB) = kiB / m;
+    lm.a(4 + tilt, iA) = l * kiA / jr;
+    lm.a(4 + tilt, iB) = -l * kiB / jr;
+  }
+  lm.a(6, 7) = -gyro / jr;  // J_r a'' = ... - J_z W b'
+  lm.a(7, 6) = gyro / jr;   // J_r b'' = ... + J_z W a'
+  for (int k = 0; k < 4; ++k) {
+    lm.a(8 + k, 8 + k) = -inv_tau;
+    lm.b(8 + k, k) = inv_tau;
+  }
+  const double ls = params_.sensor_offset_m;
+  // Outputs xA, yA, xB, yB = (x + l_s a, y + l_s b, x - l_s a, y - l_s b).
+  lm.c(0, 0) = 1.0;
+  lm.c(0, 2) = ls;
+  lm.c(1, 1) = 1.0;
+  lm.c(1, 3) = ls;
+  lm.c(2, 0) = 1.0;
+  lm.c(2, 2) = -ls;
+  lm.c(3, 1) = 1.0;
+  lm.c(3, 3) = -ls;
+  lm.state_names = {"x [m]",      "y [m]",      "a [rad]",  "b [rad]",  "x' [m/s]", "y' [m/s]",
+                    "a' [rad/s]", "b' [rad/s]", "i_xA [A]", "i_yA [A]", "i_xB [A]", "i_yB [A]"};
+  lm.input_names = {"i_ref_xA [A]", "i_ref_yA [A]", "i_ref_xB [A]", "i_ref_yB [A]"};
+  lm.output_names = {"xA [m]", "yA [m]", "xB [m]", "yB [m]"};
+  return lm;
+}
+
+}  // namespace ambd::plant
