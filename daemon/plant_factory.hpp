@@ -1,0 +1,41 @@
+#pragma once
+// Builds the built-in plant a config names (model A, B or C) from its parameter file, with
+// overrides, the initial placement of the rotor and the scenario's disturbances.
+// The keys are documented in docs/plant.md.
+#include <cstdint>
+#include <memory>
+
+#include "control/plant/linear_model.hpp"
+#include "control/plant/plant.hpp"
+#include "daemon/json_reader.hpp"
+
+namespace ambd::daemon {
+
+/// plant_section:
+///   {"model": "A" | "B" | "C",
+///    "params": "config/plants/paper_a.json"   (optional; relative to the repo root or
+///                                               absolute; default per model),
+///    "overrides": {"k_x": 2.24e6, ...}         (optional; keys of the params file, numbers
+///                                               in the file's units),
+///    "initial": {"on_touchdown": true} | {"x_m": .., "y_m": ..}   (optional; model C also
+///               "slope_x_rad", "slope_y_rad"; default: resting on the touchdown ring),
+///    "sub_steps": n                            (optional; RK4 sub-steps per control period,
+///                                               default plant::default_sub_steps())}
+/// disturbances_section (may be null: the params file's values stand):
+///   {"unbalance": {"eccentricity_m", "phase_deg"}, "runout": [{"order", "amplitude_m",
+///    "phase_deg"}], "noise": {"rms_m", "current_rms_A"}}, see apply_disturbances().
+/// Both sections are finished (unknown keys are errors). Throws config::ConfigError with
+/// file:line for anything that cannot be used.
+[[nodiscard]] std::unique_ptr<plant::Plant> make_plant(config::ObjectReader& plant_section,
+                                                       config::ObjectReader* disturbances_section,
+                                                       std::uint64_t seed, double control_period_s);
+
+/// The parameter file a model uses when the plant section names none.
+[[nodiscard]] const char* default_params_file(char model) noexcept;
+
+/// For analysis code: the plant's linearisation interface, or nullptr if it has none.
+[[nodiscard]] inline const plant::Linearisable* linearisable(const plant::Plant& p) noexcept {
+  return dynamic_cast<const plant::Linearisable*>(&p);
+}
+
+}  // namespace ambd::daemon
