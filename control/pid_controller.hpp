@@ -1,0 +1,47 @@
+#pragma once
+// Decentralised PID: one independent Pid per radial axis, the baseline controller of both
+// papers and the supervisor's fallback.
+#include <array>
+#include <cstddef>
+#include <span>
+
+#include "control/axes.hpp"
+#include "control/controller.hpp"
+#include "control/pid.hpp"
+
+namespace ambd::control {
+
+class PidController final : public Controller {
+ public:
+  /// The same gains on every axis. Throws std::invalid_argument if axes is 0 or above kMaxAxes
+  /// or the gains are invalid.
+  PidController(std::size_t axes, const PidGains& gains, double ts_s);
+  /// Per-axis gains, gains.size() == axes.
+  PidController(std::span<const PidGains> gains, double ts_s);
+
+  [[nodiscard]] std::size_t axes() const noexcept override { return axes_; }
+
+  /// Real-time safe: per axis a < axes(), error = position_ref_m[a] - displacement_m[a] and
+  /// current_ref_A[a] = Pid::step(error, displacement_m[a]); entries past axes() are set to 0.
+  void step(const Measurement& measurement, const AxisArray& position_ref_m,
+            AxisArray& current_ref_A) noexcept override;
+
+  /// Real-time safe: resets every axis.
+  void reset() noexcept override;
+
+  /// Real-time safe bumpless transfer, per axis Pid::track(current_A[a]). Call after step()
+  /// while another controller's command is applied.
+  void track(const AxisArray& current_A) noexcept;
+
+  /// Real-time safe gain change of one axis (see Pid::set_gains); false if refused.
+  bool set_gains(std::size_t axis, const PidGains& gains) noexcept;
+
+  /// Axis a < axes().
+  [[nodiscard]] const Pid& axis(std::size_t a) const noexcept { return pids_[a]; }
+
+ private:
+  std::size_t axes_;
+  std::array<Pid, kMaxAxes> pids_;
+};
+
+}  // namespace ambd::control
