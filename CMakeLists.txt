@@ -11,6 +11,7 @@ option(AMBD_BUILD_TESTS "Build unit, integration tests and benchmarks" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
 
 # One warning set for every target of ours.
 add_library(ambd_warnings INTERFACE)
@@ -40,7 +41,7 @@ target_compile_definitions(ambd_daemon PUBLIC
                            AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(ambd daemon/main.cpp)
-target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings)
+target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)
 
 if(AMBD_BUILD_TESTS)
   enable_testing()

@@ -169,7 +169,9 @@ void ObjectReader::fail_here(std::string_view rule) const {
                     std::string(rule));
 }
 
-bool ObjectReader::has(std::string_view key) const { return value_->contains(key); }
+bool ObjectReader::has(std::string_view key) const {
+  return value_->contains(key);
+}
 
 const nlohmann::json& ObjectReader::require(std::string_view key) {
   auto it = value_->find(key);
@@ -178,7 +180,9 @@ const nlohmann::json& ObjectReader::require(std::string_view key) {
   return *it;
 }
 
-const nlohmann::json& ObjectReader::raw(std::string_view key) { return require(key); }
+const nlohmann::json& ObjectReader::raw(std::string_view key) {
+  return require(key);
+}
 
 double ObjectReader::number(std::string_view key, Range range) {
   const auto& v = require(key);
@@ -270,13 +274,13 @@ void ObjectReader::finish() const {
     if (used_.find(it.key()) == used_.end()) {
       std::string known;
       for (const auto& k : used_) known += (known.empty() ? "" : ", ") + k;
-      fail(it.key(), "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
+      fail(it.key(),
+           "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
     }
   }
 }
 
-ArrayReader::ArrayReader(const JsonSource& source, const nlohmann::json& value,
-                         std::string pointer)
+ArrayReader::ArrayReader(const JsonSource& source, const nlohmann::json& value, std::string pointer)
     : source_(&source), value_(&value), pointer_(std::move(pointer)) {
   if (!value.is_array()) fail_here("must be an array, got " + describe(value));
 }

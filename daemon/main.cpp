@@ -1,6 +1,67 @@
+// ambd: the AMB supervisory controller daemon and its offline tools.
 #include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
 
-int main() {
-  std::puts("ambd: not yet");
-  return 0;
+#include <CLI/CLI.hpp>
+
+#include "daemon/json_reader.hpp"
+#include "daemon/scenario.hpp"
+#include "daemon/simulator.hpp"
+
+namespace {
+
+// Exit codes: 0 ok, 1 the run failed (diverged), 2 bad input (config, scenario, arguments).
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+int simulate(const std::string& scenario_path, const std::string& out_path, bool quiet) {
+  ambd::sim::Scenario scenario = ambd::sim::load_scenario(scenario_path);
+  const ambd::sim::SimulationResult result = ambd::sim::run_scenario(scenario);
+  if (!out_path.empty()) {
+    std::ofstream out(out_path);
+    if (!out) {
+      std::cerr << "ambd: cannot write " << out_path << "\n";
+      return kExitBadInput;
+    }
+    out << ambd::sim::to_json(result).dump(2) << "\n";
+  }
+  if (!quiet) {
+    std::cout << ambd::sim::summary_text(result);
+    if (!out_path.empty()) std::cout << "\nreport written to " << out_path << "\n";
+  }
+  return result.ok ? 0 : kExitFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ambd: supervisory controller for active magnetic bearing rigs"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "ambd 0.1.0");
+
+  std::string scenario_path, out_path;
+  bool quiet = false;
+  CLI::App* sim = app.add_subcommand(
+      "simulate", "Run a scenario against the built-in plant, faster than real time");
+  sim->add_option("scenario", scenario_path, "scenario file (JSON, see docs/scenario.md)")
+      ->required();
+  sim->add_option("--out", out_path, "write the JSON report here");
+  sim->add_flag("--quiet", quiet, "print nothing but errors");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  try {
+    if (*sim) return simulate(scenario_path, out_path, quiet);
+  } catch (const ambd::config::ConfigError& e) {
+    std::cerr << "ambd: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitBadInput;
 }

@@ -1,5 +1,6 @@
 #include "daemon/plant_params.hpp"
 
+#include <filesystem>
 #include <numbers>
 #include <stdexcept>
 
@@ -14,7 +15,7 @@ double PlantParamSet::at(std::string_view key) const {
 }
 
 std::string resolve_repo_path(const std::string& path) {
-  if (!path.empty() && path.front() == '/') return path;
+  if (path.empty() || path.front() == '/' || std::filesystem::exists(path)) return path;
   return std::string(AMBD_SOURCE_DIR) + "/" + path;
 }
 

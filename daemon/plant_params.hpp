@@ -32,8 +32,8 @@ struct PlantParamSet {
   [[nodiscard]] double at(std::string_view key) const;
 };
 
-/// A path as written in a config: absolute, or relative to the repository root
-/// (AMBD_SOURCE_DIR).
+/// A path as written in a config, scenario or on the command line: absolute, relative to the
+/// working directory if it exists there, else relative to the repository root (AMBD_SOURCE_DIR).
 [[nodiscard]] std::string resolve_repo_path(const std::string& path);
 
 /// Loads {"model": model, "description": "...", "params": {key: {"value", "unit", "source"}}}.

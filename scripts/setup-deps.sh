@@ -7,6 +7,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev        # linear algebra, matrix exponential, FFT (unsupported/Eigen/FFT)
   nlohmann-json3-dev   # config, scenarios, reports
+  libcli11-dev         # command-line parsing
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

@@ -1,0 +1,150 @@
+#include "daemon/scenario.hpp"
+
+#include <algorithm>
+
+#include "daemon/controller_factory.hpp"
+#include "daemon/json_reader.hpp"
+#include "daemon/plant_factory.hpp"
+#include "daemon/plant_params.hpp"
+
+namespace ambd::sim {
+namespace {
+
+using config::ConfigError;
+using config::kNonNegative;
+using config::kPositive;
+using config::ObjectReader;
+
+std::size_t axis_index(ObjectReader& r, const plant::Plant& plant) {
+  const std::string name = r.string("axis");
+  const auto names = plant.axis_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return i;
+  }
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+  r.fail("axis", "must be one of this plant's axes " + list + ", got \"" + name + "\"");
+}
+
+TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s) {
+  TimedCommand c;
+  c.t_s = r.number("t_s", config::Range{0.0, duration_s});
+  c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine"});
+  if (c.name == "levitate" || c.name == "land") {
+    c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;
+    c.ramp_s = r.number("ramp_s", 0.2, config::Range{0.0, 60.0});
+  } else if (c.name == "reference") {
+    c.kind = CommandKind::kReference;
+    c.axis = axis_index(r, plant);
+    c.value_m = r.number("value_m", config::Range{-1e-2, 1e-2});
+  } else {
+    c.kind = CommandKind::kReferenceSine;
+    c.axis = axis_index(r, plant);
+    c.amplitude_m = r.number("amplitude_m", config::Range{0.0, 1e-2});
+    c.frequency_hz = r.number("frequency_hz", config::Range{0.0, 5000.0});
+  }
+  r.finish();
+  return c;
+}
+
+}  // namespace
+
+double Scenario::speed_hz_at(double t_s) const noexcept {
+  if (speed_profile.empty()) return 0.0;
+  if (t_s <= speed_profile.front().t_s) return speed_profile.front().hz;
+  for (std::size_t i = 1; i < speed_profile.size(); ++i) {
+    const SpeedPoint& a = speed_profile[i - 1];
+    const SpeedPoint& b = speed_profile[i];
+    if (t_s <= b.t_s) {
+      if (b.t_s <= a.t_s) return b.hz;
+      return a.hz + (b.hz - a.hz) * (t_s - a.t_s) / (b.t_s - a.t_s);
+    }
+  }
+  return speed_profile.back().hz;
+}
+
+Scenario load_scenario(const std::string& path) {
+  const config::JsonSource src = config::load_json_file(daemon::resolve_repo_path(path));
+  ObjectReader root(src, src.root, "");
+  Scenario s;
+  s.path = path;
+  s.name = root.string("name");
+  s.description = root.string("description", "");
+  s.duration_s = root.number("duration_s", config::Range{1e-3, 3600.0});
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 1L << 62));
+  s.control_rate_hz = root.number("control_rate_hz", 10000.0, config::Range{100.0, 100000.0});
+  s.computation_delay_samples =
+      static_cast<int>(root.integer("computation_delay_samples", 1, 0, 16));
+
+  auto plant_section = root.object("plant");
+  std::optional<ObjectReader> disturbances = root.optional_object("disturbances");
+  s.plant = daemon::make_plant(plant_section, disturbances ? &*disturbances : nullptr, s.seed,
+                               s.control_period_s());
+
+  // The controller is inline, or a path to a controller file of the same schema.
+  const nlohmann::json& controller_value = root.raw("controller");
+  if (controller_value.is_string()) {
+    const config::JsonSource csrc =
+        config::load_json_file(daemon::resolve_repo_path(controller_value.get<std::string>()));
+    ObjectReader c(csrc, csrc.root, "");
+    s.controller = config::make_controller(c, s.plant->axes(), s.control_period_s());
+    c.finish();
+  } else {
+    ObjectReader c(src, controller_value, "/controller");
+    s.controller = config::make_controller(c, s.plant->axes(), s.control_period_s());
+    c.finish();
+  }
+
+  if (root.has("speed_profile")) {
+    auto points = root.array("speed_profile");
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      ObjectReader p = points.object(i);
+      SpeedPoint sp{p.number("t_s", kNonNegative), p.number("hz", config::Range{0.0, 5000.0})};
+      p.finish();
+      if (!s.speed_profile.empty() && sp.t_s < s.speed_profile.back().t_s) {
+        points.fail(i, "t_s must not decrease along the profile");
+      }
+      s.speed_profile.push_back(sp);
+    }
+  }
+
+  if (root.has("commands")) {
+    auto commands = root.array("commands");
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+      s.commands.push_back(read_command(commands.object(i), *s.plant, s.duration_s));
+    }
+    std::stable_sort(s.commands.begin(), s.commands.end(),
+                     [](const TimedCommand& a, const TimedCommand& b) { return a.t_s < b.t_s; });
+  }
+
+  if (root.has("faults")) {
+    auto faults = root.array("faults");
+    if (faults.size() != 0)
+      faults.fail(0, "fault injection is not available yet: leave faults empty");
+  }
+
+  auto windows = root.array("windows");
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    ObjectReader w = windows.object(i);
+    ReportWindow rw;
+    rw.name = w.string("name");
+    rw.from_s = w.number("from_s", config::Range{0.0, s.duration_s});
+    rw.to_s = w.number("to_s", config::Range{0.0, s.duration_s});
+    if (rw.to_s <= rw.from_s) w.fail("to_s", "must be greater than from_s");
+    if (w.has("harmonics")) {
+      auto h = w.array("harmonics");
+      for (std::size_t k = 0; k < h.size(); ++k) {
+        rw.harmonics.push_back(static_cast<int>(h.integer(k, 1, 50)));
+      }
+    }
+    w.finish();
+    for (const auto& other : s.windows) {
+      if (other.name == rw.name) windows.fail(i, "window name \"" + rw.name + "\" is used twice");
+    }
+    s.windows.push_back(std::move(rw));
+  }
+  root.finish();
+  return s;
+}
+
+}  // namespace ambd::sim

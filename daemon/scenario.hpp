@@ -1,0 +1,70 @@
+#pragma once
+// A simulation scenario: what `ambd simulate SCENARIO.json` runs. The schema is documented in
+// docs/scenario.md; every key is checked and unknown keys are errors.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/controller.hpp"
+#include "control/plant/plant.hpp"
+
+namespace ambd::sim {
+
+/// One point of the piecewise-linear speed profile.
+struct SpeedPoint {
+  double t_s = 0.0;
+  double hz = 0.0;
+};
+
+/// What a timed command does.
+enum class CommandKind {
+  kLevitate,       ///< coils on; the reference ramps from the present position to the centre
+  kLand,           ///< the reference ramps back to where levitation started, then coils off
+  kReference,      ///< step the position reference of one axis
+  kReferenceSine,  ///< a sinusoidal position reference on one axis (added to the static one)
+};
+
+struct TimedCommand {
+  double t_s = 0.0;
+  CommandKind kind = CommandKind::kLevitate;
+  std::string name;          ///< as written in the scenario, for events
+  double ramp_s = 0.0;       ///< levitate, land
+  std::size_t axis = 0;      ///< reference, reference_sine
+  double value_m = 0.0;      ///< reference
+  double amplitude_m = 0.0;  ///< reference_sine
+  double frequency_hz = 0.0;
+};
+
+/// A report window: statistics and harmonics of every signal between from_s and to_s.
+struct ReportWindow {
+  std::string name;
+  double from_s = 0.0;
+  double to_s = 0.0;
+  std::vector<int> harmonics;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string path;
+  double duration_s = 0.0;
+  std::uint64_t seed = 0;
+  double control_rate_hz = 10000.0;
+  int computation_delay_samples = 1;
+  std::unique_ptr<plant::Plant> plant;
+  std::unique_ptr<control::Controller> controller;
+  std::vector<SpeedPoint> speed_profile;
+  std::vector<TimedCommand> commands;
+  std::vector<ReportWindow> windows;
+
+  [[nodiscard]] double control_period_s() const { return 1.0 / control_rate_hz; }
+  /// Speed of the profile at t (held constant before the first and after the last point).
+  [[nodiscard]] double speed_hz_at(double t_s) const noexcept;
+};
+
+/// Reads, validates and builds a scenario (plant and controller included). Throws
+/// config::ConfigError with file, line, key and rule for anything wrong.
+Scenario load_scenario(const std::string& path);
+
+}  // namespace ambd::sim

@@ -1,0 +1,322 @@
+#include "daemon/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <numbers>
+
+#include "control/decibel.hpp"
+#include "control/signal_stats.hpp"
+#include "control/spectrum.hpp"
+
+namespace ambd::sim {
+namespace {
+
+using control::AxisArray;
+
+// The position reference the scenario's commands ask for: a static part per axis, an optional
+// sine per axis, and the levitation/landing ramp between two positions.
+class ReferenceGenerator {
+ public:
+  void start_ramp(const AxisArray& from, const AxisArray& to, double t0_s, double ramp_s) {
+    from_ = from;
+    to_ = to;
+    t0_s_ = t0_s;
+    ramp_s_ = ramp_s;
+  }
+  [[nodiscard]] bool ramp_done(double t_s) const { return t_s >= t0_s_ + ramp_s_; }
+  void set_static(std::size_t axis, double value_m) { from_[axis] = to_[axis] = value_m; }
+  void set_sine(std::size_t axis, double amplitude_m, double frequency_hz, double t0_s) {
+    sine_amplitude_m_[axis] = amplitude_m;
+    sine_frequency_hz_[axis] = frequency_hz;
+    sine_t0_s_[axis] = t0_s;
+  }
+  [[nodiscard]] AxisArray at(double t_s) const {
+    AxisArray r{};
+    const double frac = ramp_s_ <= 0.0 ? 1.0 : std::clamp((t_s - t0_s_) / ramp_s_, 0.0, 1.0);
+    for (std::size_t a = 0; a < r.size(); ++a) {
+      r[a] = from_[a] + (to_[a] - from_[a]) * frac;
+      if (sine_amplitude_m_[a] != 0.0) {
+        r[a] += sine_amplitude_m_[a] *
+                std::sin(2.0 * std::numbers::pi * sine_frequency_hz_[a] * (t_s - sine_t0_s_[a]));
+      }
+    }
+    return r;
+  }
+
+ private:
+  AxisArray from_{}, to_{};
+  double t0_s_ = 0.0, ramp_s_ = 0.0;
+  AxisArray sine_amplitude_m_{}, sine_frequency_hz_{}, sine_t0_s_{};
+};
+
+struct WindowRecorder {
+  long first_k = 0;
+  long last_k = 0;                           // inclusive
+  std::vector<std::vector<double>> samples;  // per signal
+};
+
+bool all_finite(const AxisArray& v) {
+  for (double x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+SimulationResult run_scenario(Scenario& s) {
+  SimulationResult res;
+  res.scenario = s.name;
+  res.control_rate_hz = s.control_rate_hz;
+  const auto wall_start = std::chrono::steady_clock::now();
+
+  plant::Plant& plant = *s.plant;
+  control::Controller& controller = *s.controller;
+  const std::size_t axes = plant.axes();
+  const double Ts = s.control_period_s();
+  const long steps = std::lround(s.duration_s * s.control_rate_hz);
+
+  // Signal layout: sensed displacement, current reference, then the plant's truth signals.
+  for (const auto& a : plant.axis_names()) res.signal_names.push_back(a);
+  for (const auto& a : plant.axis_names()) res.signal_names.push_back("i_ref_" + a);
+  const std::size_t plant_first = res.signal_names.size();
+  for (const auto& n : plant.signal_names()) res.signal_names.push_back(n);
+  std::vector<double> row(res.signal_names.size(), 0.0);
+
+  std::vector<WindowRecorder> recorders;
+  for (const auto& w : s.windows) {
+    WindowRecorder r;
+    r.first_k = std::lround(std::ceil(w.from_s * s.control_rate_hz));
+    r.last_k = std::min(steps - 1, std::lround(std::floor(w.to_s * s.control_rate_hz)));
+    r.samples.assign(row.size(), {});
+    for (auto& v : r.samples) v.reserve(static_cast<std::size_t>(r.last_k - r.first_k + 1));
+    recorders.push_back(std::move(r));
+  }
+
+  ReferenceGenerator reference;
+  bool coils_on = false;
+  bool landing = false;
+  AxisArray levitation_start{};
+  // Computation delay: the command computed from sample k reaches the amplifier delay periods
+  // later.
+  std::deque<AxisArray> delay_line(static_cast<std::size_t>(s.computation_delay_samples),
+                                   AxisArray{});
+  std::size_t next_command = 0;
+  int touchdowns_seen = plant.touchdowns();
+  res.final_state = "idle";
+
+  long k = 0;
+  for (; k < steps; ++k) {
+    const double t = static_cast<double>(k) * Ts;
+    plant.set_speed_hz(s.speed_hz_at(t));
+    const control::Measurement m = plant.sample();
+
+    while (next_command < s.commands.size() && s.commands[next_command].t_s <= t + 0.5 * Ts) {
+      const TimedCommand& c = s.commands[next_command++];
+      Event e{t, "command", {{"command", c.name}}};
+      switch (c.kind) {
+        case CommandKind::kLevitate:
+          if (!coils_on) {
+            controller.reset();
+            levitation_start = m.displacement_m;
+            coils_on = true;
+          }
+          landing = false;
+          reference.start_ramp(m.displacement_m, AxisArray{}, t, c.ramp_s);
+          break;
+        case CommandKind::kLand:
+          if (coils_on) {
+            reference.start_ramp(reference.at(t), levitation_start, t, c.ramp_s);
+            landing = true;
+          }
+          break;
+        case CommandKind::kReference:
+          reference.set_static(c.axis, c.value_m);
+          e.detail["axis"] = plant.axis_names()[c.axis];
+          e.detail["value_m"] = c.value_m;
+          break;
+        case CommandKind::kReferenceSine:
+          reference.set_sine(c.axis, c.amplitude_m, c.frequency_hz, t);
+          e.detail["axis"] = plant.axis_names()[c.axis];
+          e.detail["amplitude_m"] = c.amplitude_m;
+          e.detail["frequency_hz"] = c.frequency_hz;
+          break;
+      }
+      res.events.push_back(std::move(e));
+    }
+    if (landing && reference.ramp_done(t)) {
+      coils_on = false;
+      landing = false;
+      res.events.push_back({t, "coils_off", {}});
+    }
+
+    const AxisArray ref = reference.at(t);
+    AxisArray command{};
+    if (coils_on) controller.step(m, ref, command);
+    if (!all_finite(command)) {
+      res.ok = false;
+      res.reason =
+          "controller produced a non-finite current reference at t = " + std::to_string(t) + " s";
+      break;
+    }
+    AxisArray applied = command;
+    if (!delay_line.empty()) {
+      delay_line.push_back(command);
+      applied = delay_line.front();
+      delay_line.pop_front();
+    }
+
+    for (auto& r : recorders) {
+      if (k < r.first_k || k > r.last_k) continue;
+      for (std::size_t a = 0; a < axes; ++a) {
+        row[a] = m.displacement_m[a];
+        row[axes + a] = command[a];
+      }
+      plant.signals(std::span<double>(row).subspan(plant_first));
+      for (std::size_t i = 0; i < row.size(); ++i) r.samples[i].push_back(row[i]);
+    }
+
+    plant.step(Ts, applied);
+    if (!plant.finite()) {
+      res.ok = false;
+      res.reason = "plant state became non-finite at t = " + std::to_string(t) + " s";
+      break;
+    }
+    if (plant.touchdowns() != touchdowns_seen) {
+      touchdowns_seen = plant.touchdowns();
+      res.events.push_back({t + Ts, "touchdown", {{"count", touchdowns_seen}}});
+    }
+  }
+  res.sim_time_s = static_cast<double>(k) * Ts;
+  res.touchdowns = plant.touchdowns();
+  res.final_state = !res.ok ? "failed" : (coils_on ? "levitated" : "idle");
+  if (!res.ok) res.events.push_back({res.sim_time_s, "diverged", {{"reason", res.reason}}});
+
+  for (std::size_t wi = 0; wi < s.windows.size(); ++wi) {
+    const ReportWindow& w = s.windows[wi];
+    const WindowRecorder& r = recorders[wi];
+    WindowResult out;
+    out.name = w.name;
+    out.from_s = w.from_s;
+    out.to_s = w.to_s;
+    out.orders = w.harmonics;
+    // The harmonics' base is the mean speed of the profile over the samples of the window.
+    double speed_sum = 0.0;
+    const long n = r.last_k - r.first_k + 1;
+    for (long j = r.first_k; j <= r.last_k; ++j)
+      speed_sum += s.speed_hz_at(static_cast<double>(j) * Ts);
+    out.rotor_hz = n > 0 ? speed_sum / static_cast<double>(n) : 0.0;
+    for (std::size_t i = 0; i < res.signal_names.size(); ++i) {
+      const auto& x = r.samples[i];
+      const std::string& name = res.signal_names[i];
+      out.peak[name] = control::peak_abs(x);
+      out.rms[name] = control::rms(x);
+      if (!w.harmonics.empty()) {
+        const control::HarmonicAmplitudes h =
+            control::harmonics(x, s.control_rate_hz, out.rotor_hz, w.harmonics);
+        for (std::size_t o = 0; o < w.harmonics.size(); ++o) {
+          out.harmonics_db[name][w.harmonics[o]] = control::db(h.components[o].amplitude);
+        }
+      }
+    }
+    res.windows.push_back(std::move(out));
+  }
+  res.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return res;
+}
+
+nlohmann::json to_json(const SimulationResult& r) {
+  using nlohmann::json;
+  json j;
+  j["scenario"] = r.scenario;
+  j["ok"] = r.ok;
+  if (!r.ok) j["reason"] = r.reason;
+  j["sim_time_s"] = r.sim_time_s;
+  j["wall_time_s"] = r.wall_time_s;
+  j["realtime_factor"] = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
+  j["control_rate_hz"] = r.control_rate_hz;
+  j["final_state"] = r.final_state;
+  j["touchdowns"] = r.touchdowns;
+  j["signals"] = r.signal_names;
+  json windows = json::object();
+  auto finite_or_null = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  for (const auto& w : r.windows) {
+    json jw;
+    jw["from_s"] = w.from_s;
+    jw["to_s"] = w.to_s;
+    jw["rotor_hz"] = w.rotor_hz;
+    json h = json::object();
+    for (const auto& [sig, per_order] : w.harmonics_db) {
+      json o = json::object();
+      for (const auto& [order, v] : per_order) o[std::to_string(order)] = finite_or_null(v);
+      h[sig] = o;
+    }
+    jw["harmonics_db"] = h;
+    json peak = json::object(), rms = json::object();
+    for (const auto& [sig, v] : w.peak) peak[sig] = finite_or_null(v);
+    for (const auto& [sig, v] : w.rms) rms[sig] = finite_or_null(v);
+    jw["peak"] = peak;
+    jw["rms"] = rms;
+    windows[w.name] = jw;
+  }
+  j["windows"] = windows;
+  json events = json::array();
+  for (const auto& e : r.events) {
+    json je = e.detail;
+    je["t_s"] = e.t_s;
+    je["type"] = e.type;
+    events.push_back(je);
+  }
+  j["events"] = events;
+  return j;
+}
+
+std::string summary_text(const SimulationResult& r) {
+  std::string out;
+  char line[256];
+  std::snprintf(line, sizeof line, "scenario   %s\n", r.scenario.c_str());
+  out += line;
+  std::snprintf(line, sizeof line, "result     %s%s%s\n", r.ok ? "ok" : "FAILED", r.ok ? "" : ": ",
+                r.reason.c_str());
+  out += line;
+  std::snprintf(line, sizeof line,
+                "simulated  %.3f s at %.0f Hz in %.3f s wall (%.0fx real time)\n", r.sim_time_s,
+                r.control_rate_hz, r.wall_time_s,
+                r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0);
+  out += line;
+  std::snprintf(line, sizeof line, "final      %s, %d touchdown contact(s)\n",
+                r.final_state.c_str(), r.touchdowns);
+  out += line;
+  for (const auto& w : r.windows) {
+    std::snprintf(line, sizeof line, "\nwindow \"%s\" %.3f-%.3f s, rotor %.1f Hz\n", w.name.c_str(),
+                  w.from_s, w.to_s, w.rotor_hz);
+    out += line;
+    std::string header = "  signal            peak        rms";
+    for (int o : w.orders) {
+      std::snprintf(line, sizeof line, "   %2dx [dB]", o);
+      header += line;
+    }
+    out += header + "\n";
+    for (const auto& name : r.signal_names) {
+      // The summary shows the signals an operator reads first; the JSON has all of them.
+      const bool shown = name.rfind("i_ref_", 0) != 0 && name.find("contact") == std::string::npos;
+      if (!shown) continue;
+      std::snprintf(line, sizeof line, "  %-14s %10.3g %10.3g", name.c_str(), w.peak.at(name),
+                    w.rms.at(name));
+      out += line;
+      if (auto it = w.harmonics_db.find(name); it != w.harmonics_db.end()) {
+        for (int o : w.orders) {
+          std::snprintf(line, sizeof line, " %10.1f", it->second.at(o));
+          out += line;
+        }
+      }
+      out += "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace ambd::sim
