@@ -2,7 +2,9 @@
 // SISO transfer functions and their discretisation, for design and analysis. Everything here
 // may allocate and throws std::invalid_argument on bad input: build filters with it at start-up
 // or on a parameter change, then run them with the real-time types of biquad.hpp and
-// first_order.hpp.
+// first_order.hpp. Related: second_order_sections.hpp splits a DiscreteTf into biquads for
+// SosFilter; state_space.hpp holds the StateSpace model (ZOH, frequency response) used for
+// loop analysis.
 #include <complex>
 #include <vector>
 
