@@ -84,7 +84,7 @@ struct PaperADiscretePid {
 ///                                                   Tustin: ad = (2Tf-Ts)/(2Tf+Ts),
 ///                                                   bd = 2 kp Td/(2Tf+Ts))
 ///   u_k = clamp(P_k + I_k + D_k, -limit, limit)
-/// The integral is kept in amperes, so a change of kp or ti does not jump the output.
+/// The integral is kept in amperes, so a change of kp or ti does not make the integral term jump.
 ///
 /// Anti-windup (clamping): the integral may move towards saturation only as far as the point
 /// where the output reaches the limit; while saturated it never grows deeper, only unwinds.
@@ -97,8 +97,9 @@ struct PaperADiscretePid {
 /// ever leaves.
 ///
 /// reset() clears everything to zero, including the previous derivative input: the first sample
-/// after a reset sees d_{-1} = 0, exactly like the reference model. Start from a zero error (a
-/// reference that begins at the measured position) or use track() for a bumpless start.
+/// after a reset sees d_{-1} = 0, exactly like the reference model. For a start without a
+/// derivative kick, begin with a zero error (a reference that starts at the measured position)
+/// or shadow the plant with step() + track() for at least one period before engaging.
 class Pid {
  public:
   /// Throws std::invalid_argument with the reason from pid_gains_problem().
