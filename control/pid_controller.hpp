@@ -7,11 +7,12 @@
 
 #include "control/axes.hpp"
 #include "control/controller.hpp"
+#include "control/loop_analysis.hpp"
 #include "control/pid.hpp"
 
 namespace ambd::control {
 
-class PidController final : public Controller {
+class PidController final : public Controller, public LinearisableController {
  public:
   /// The same gains on every axis. Throws std::invalid_argument if axes is 0 or above kMaxAxes
   /// or the gains are invalid.
@@ -38,6 +39,11 @@ class PidController final : public Controller {
 
   /// Axis a < axes().
   [[nodiscard]] const Pid& axis(std::size_t a) const noexcept { return pids_[a]; }
+  /// Analysis time: the discrete law of axis a at omega (Pid::frequency_response).
+  [[nodiscard]] std::complex<double> axis_response(std::size_t a,
+                                                   double omega_rad_s) const override {
+    return pids_[a].frequency_response(omega_rad_s);
+  }
 
  private:
   std::size_t axes_;

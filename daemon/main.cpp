@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "daemon/json_reader.hpp"
+#include "daemon/loop_design.hpp"
 #include "daemon/scenario.hpp"
 #include "daemon/simulator.hpp"
 
@@ -34,6 +35,16 @@ int simulate(const std::string& scenario_path, const std::string& out_path, bool
   return result.ok ? 0 : kExitFailed;
 }
 
+int analyze(const std::string& scenario_path, double speed_hz) {
+  const ambd::sim::Scenario scenario = ambd::sim::load_scenario(scenario_path);
+  const auto loops = ambd::daemon::analyze_loops(scenario, speed_hz);
+  std::cout << "loop figures of " << scenario.name << " (sampled at " << scenario.control_rate_hz
+            << " Hz, ZOH, " << scenario.computation_delay_samples
+            << " sample(s) of computation delay, rotor at " << speed_hz << " Hz)\n"
+            << ambd::daemon::loop_figures_text(loops);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,6 +61,12 @@ int main(int argc, char** argv) {
   sim->add_option("--out", out_path, "write the JSON report here");
   sim->add_flag("--quiet", quiet, "print nothing but errors");
 
+  double analyze_speed_hz = 0.0;
+  CLI::App* analyze_cmd = app.add_subcommand(
+      "analyze", "Print the loop figures (crossover, margins, peak sensitivity) of a scenario");
+  analyze_cmd->add_option("scenario", scenario_path, "scenario file")->required();
+  analyze_cmd->add_option("--speed-hz", analyze_speed_hz, "rotor speed of the linearisation");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -59,6 +76,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*sim) return simulate(scenario_path, out_path, quiet);
+    if (*analyze_cmd) return analyze(scenario_path, analyze_speed_hz);
   } catch (const ambd::config::ConfigError& e) {
     std::cerr << "ambd: " << e.what() << "\n";
     return kExitBadInput;
