@@ -90,6 +90,13 @@ std::map<std::string, int> index_lines(std::string_view text) {
   return lines;
 }
 
+std::string describe_range(Range r) {
+  if (r.min == std::numeric_limits<double>::min()) {
+    return "must be > 0" + (std::isinf(r.max) ? std::string() : " and <= " + format_number(r.max));
+  }
+  return "must be in [" + format_number(r.min) + ", " + format_number(r.max) + "]";
+}
+
 std::string describe(const nlohmann::json& v) {
   std::string s = v.dump();
   if (s.size() > 60) s = s.substr(0, 57) + "...";
@@ -189,8 +196,7 @@ double ObjectReader::number(std::string_view key, Range range) {
   if (!v.is_number()) fail(key, "must be a number, got " + describe(v));
   const double d = v.get<double>();
   if (!std::isfinite(d) || d < range.min || d > range.max) {
-    fail(key, "must be in [" + format_number(range.min) + ", " + format_number(range.max) +
-                  "], got " + format_number(d));
+    fail(key, describe_range(range) + ", got " + format_number(d));
   }
   return d;
 }
@@ -303,8 +309,7 @@ double ArrayReader::number(std::size_t index, Range range) const {
   if (!v.is_number()) fail(index, "must be a number, got " + describe(v));
   const double d = v.get<double>();
   if (!std::isfinite(d) || d < range.min || d > range.max) {
-    fail(index, "must be in [" + format_number(range.min) + ", " + format_number(range.max) +
-                    "], got " + format_number(d));
+    fail(index, describe_range(range) + ", got " + format_number(d));
   }
   return d;
 }

@@ -57,6 +57,10 @@ struct WindowRecorder {
   std::vector<std::vector<double>> samples;  // per signal
 };
 
+// A sensed displacement this large means the rotor has left any bearing: the run diverged
+// (a plant with a soft or absent touchdown model can otherwise run on to 1e300 m).
+constexpr double kDivergedDisplacement_m = 0.01;
+
 bool all_finite(const AxisArray& v) {
   for (double x : v) {
     if (!std::isfinite(x)) return false;
@@ -112,6 +116,15 @@ SimulationResult run_scenario(Scenario& s) {
     const double t = static_cast<double>(k) * Ts;
     plant.set_speed_hz(s.speed_hz_at(t));
     const control::Measurement m = plant.sample();
+    bool escaped = false;
+    for (std::size_t a = 0; a < axes; ++a) {
+      escaped = escaped || !(std::abs(m.displacement_m[a]) < kDivergedDisplacement_m);
+    }
+    if (escaped) {
+      res.ok = false;
+      res.reason = "rotor displacement beyond 10 mm at t = " + std::to_string(t) + " s";
+      break;
+    }
 
     while (next_command < s.commands.size() && s.commands[next_command].t_s <= t + 0.5 * Ts) {
       const TimedCommand& c = s.commands[next_command++];

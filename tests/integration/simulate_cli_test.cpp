@@ -1,0 +1,160 @@
+// `ambd simulate` and `ambd analyze` driven as a user runs them: the real binary, real files.
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun run_ambd(const std::string& args) {
+  const std::string cmd = std::string(AMBD_BINARY) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string repo(const std::string& relative) {
+  return (fs::path(AMBD_SOURCE_DIR) / relative).string();
+}
+
+fs::path temp_path(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "ambd_cli_test";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+nlohmann::json scenario(const std::string& relative) {
+  return read_json(repo(relative));
+}
+
+fs::path write_json(const std::string& name, const nlohmann::json& j) {
+  const fs::path p = temp_path(name);
+  std::ofstream(p) << j.dump(2);
+  return p;
+}
+
+TEST(SimulateCli, LevitationFromTouchdownEndsInZoneA) {
+  const fs::path out = temp_path("levitation.json");
+  const CliRun r = run_ambd("simulate " + repo("config/scenarios/levitation_pid.json") + " --out " +
+                            out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("final      levitated"), std::string::npos) << r.output;
+  const nlohmann::json rep = read_json(out);
+  EXPECT_TRUE(rep.at("ok").get<bool>());
+  EXPECT_EQ(rep.at("final_state"), "levitated");
+  // It starts resting on the ring at -clearance ...
+  const double clearance_m = 250e-6;
+  const auto& start = rep.at("windows").at("on_touchdown");
+  EXPECT_GT(start.at("peak").at("y_true").get<double>(), 0.9 * clearance_m);
+  // ... and once levitated stays inside ISO 14839-2 zone A (< 0.3 of the clearance).
+  const auto& lev = rep.at("windows").at("levitated");
+  for (const char* sig : {"x_true", "y_true", "x", "y"}) {
+    EXPECT_LT(lev.at("peak").at(sig).get<double>(), 0.3 * clearance_m) << sig;
+  }
+  // Converged, not merely bounded: within 2 um of the centre.
+  EXPECT_LT(lev.at("peak").at("y_true").get<double>(), 2e-6);
+  // The coils carry the rotor's weight: m g / k_i = 25.98 * 9.81 / 416 = 0.613 A.
+  EXPECT_NEAR(lev.at("rms").at("i_y").get<double>(), 0.613, 0.01);
+  EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
+}
+
+TEST(SimulateCli, PidHarmonicsAt200HzAreFiniteReproducibleAndMatchThePaper) {
+  const fs::path a = temp_path("pid200_a.json");
+  const fs::path b = temp_path("pid200_b.json");
+  const std::string sc = repo("config/scenarios/paper_a_pid_200hz.json");
+  ASSERT_EQ(run_ambd("simulate " + sc + " --quiet --out " + a.string()).exit_code, 0);
+  ASSERT_EQ(run_ambd("simulate " + sc + " --quiet --out " + b.string()).exit_code, 0);
+  const nlohmann::json ra = read_json(a);
+  const nlohmann::json rb = read_json(b);
+  const auto& ha = ra.at("windows").at("steady").at("harmonics_db");
+  const auto& hb = rb.at("windows").at("steady").at("harmonics_db");
+  EXPECT_EQ(ha, hb) << "same seed, same report";
+  const auto& rms = ra.at("windows").at("steady").at("rms");
+  for (const auto& [sig, orders] : ha.items()) {
+    // A signal that is identically zero (no contact while levitated) has no dB level: null.
+    if (rms.at(sig).get<double>() == 0.0) continue;
+    for (const auto& [order, v] : orders.items()) {
+      EXPECT_TRUE(v.is_number() && std::isfinite(v.get<double>())) << sig << " " << order;
+    }
+  }
+  // Paper A, Fig 10(a) / DIGEST.md: current 1x/3x/5x = -14.8 / -28.6 / -33.3 dB with no
+  // suppression (the plant's disturbances are the model-check's fit to that figure).
+  const double paper[] = {-14.8, -28.6, -33.3};
+  const char* orders[] = {"1", "3", "5"};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(ha.at("i_x").at(orders[k]).get<double>(), paper[k], 0.5) << orders[k];
+  }
+  // Stable: the rotor stays in zone A while spinning.
+  EXPECT_LT(ra.at("windows").at("steady").at("peak").at("x_true").get<double>(), 0.3 * 250e-6);
+}
+
+TEST(SimulateCli, UnknownKeyIsRejectedWithFileLineAndKey) {
+  nlohmann::json s = scenario("config/scenarios/levitation_pid.json");
+  s["plant"]["overides"] = nlohmann::json::object();
+  const fs::path p = write_json("unknown_key.json", s);
+  const CliRun r = run_ambd("simulate " + p.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(p.string() + ":"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/plant/overides: unknown key"), std::string::npos) << r.output;
+}
+
+TEST(SimulateCli, MalformedJsonNamesTheLine) {
+  const fs::path p = temp_path("malformed.json");
+  std::ofstream(p) << "{\n  \"name\": \"x\",\n  \"duration_s\": ,\n}\n";
+  const CliRun r = run_ambd("simulate " + p.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find(p.string() + ":3:"), std::string::npos) << r.output;
+}
+
+TEST(SimulateCli, DivergingRunStillWritesAReport) {
+  // The wrong loop sign: positive feedback drives the rotor into the ring.
+  nlohmann::json s = scenario("config/scenarios/paper_a_pid_200hz.json");
+  const nlohmann::json pid = read_json(repo("config/controllers/pid_paper_a.json"));
+  s["controller"] = {{"kind", "pid"}, {"pid", pid.at("pid")}};
+  s["controller"]["pid"]["kp_A_per_m"] = -3e4;
+  s["controller"]["pid"]["output_limit_A"] = 1e300;
+  s["plant"]["overrides"] = {{"current_limit", 1e9}, {"contact_stiffness", 1}};
+  const fs::path p = write_json("diverging.json", s);
+  const fs::path out = temp_path("diverging.report.json");
+  const CliRun r = run_ambd("simulate " + p.string() + " --quiet --out " + out.string());
+  const nlohmann::json rep = read_json(out);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_FALSE(rep.at("ok").get<bool>());
+  EXPECT_EQ(rep.at("final_state"), "failed");
+  EXPECT_FALSE(rep.at("reason").get<std::string>().empty());
+  EXPECT_LT(rep.at("sim_time_s").get<double>(), 2.0);
+}
+
+TEST(AnalyzeCli, PrintsPaperAPidLoopFigures) {
+  const CliRun r = run_ambd("analyze " + repo("config/scenarios/levitation_pid.json"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("171.1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("39.8"), std::string::npos) << r.output;
+}
+
+}  // namespace
