@@ -122,7 +122,7 @@ TEST(PlantFactory, UnknownKeysNameKeyAndLine) {
 
 TEST(PlantFactory, RangesAreChecked) {
   const std::string msg = error_of(R"({"plant": {"model": "A", "overrides": {"m": -1}}})");
-  EXPECT_NE(msg.find("/plant/overrides/m: must be in"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("/plant/overrides/m: must be > 0"), std::string::npos) << msg;
   EXPECT_NE(error_of(R"({"plant": {"model": "A", "sub_steps": 0}})").find("/plant/sub_steps"),
             std::string::npos);
   const std::string gap =
