@@ -31,7 +31,7 @@ TEST(JsonReader, UnknownKeyNamesKeyAndLine) {
 TEST(JsonReader, RangeAndTypeErrors) {
   const auto src = parse_json(R"({"a": -1, "b": "x", "c": 2.5})", "t.json");
   ObjectReader root(src, src.root, "");
-  EXPECT_NE(error_of([&] { (void)root.number("a", kPositive); }).find("/a: must be in"),
+  EXPECT_NE(error_of([&] { (void)root.number("a", kPositive); }).find("/a: must be > 0"),
             std::string::npos);
   EXPECT_NE(error_of([&] { (void)root.number("b"); }).find("/b: must be a number"),
             std::string::npos);
