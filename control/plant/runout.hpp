@@ -38,6 +38,8 @@ class Runout {
 
  private:
   std::array<RunoutHarmonic, kMaxRunoutHarmonics> harmonics_{};
+  std::array<double, kMaxRunoutHarmonics> cos_phase_{};  ///< cos(theta_k), sin(theta_k):
+  std::array<double, kMaxRunoutHarmonics> sin_phase_{};  ///< at() needs no trig per harmonic
   std::size_t count_ = 0;
 };
 

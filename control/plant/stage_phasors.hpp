@@ -18,10 +18,10 @@ class StagePhasors {
  public:
   /// Real-time safe. Prepares the table for one step (sub_steps <= kMaxSubSteps).
   void prepare(double angle0_rad, double omega_rad_s, double h_s, int sub_steps) noexcept {
-    half_h_s_ = 0.5 * h_s;
+    inv_half_h_ = 2.0 / h_s;
     count_ = 2 * (sub_steps < kMaxSubSteps ? sub_steps : kMaxSubSteps) + 1;
-    const double rot_c = std::cos(omega_rad_s * half_h_s_);
-    const double rot_s = std::sin(omega_rad_s * half_h_s_);
+    const double rot_c = std::cos(omega_rad_s * 0.5 * h_s);
+    const double rot_s = std::sin(omega_rad_s * 0.5 * h_s);
     double c = std::cos(angle0_rad);
     double s = std::sin(angle0_rad);
     for (int k = 0; k < count_; ++k) {
@@ -35,15 +35,16 @@ class StagePhasors {
   /// Real-time safe. (cos, sin) of the angle at tau_s, which must be a stage time of the
   /// prepared step (it is rounded to the nearest one).
   [[nodiscard]] const Eigen::Vector2d& at(double tau_s) const noexcept {
-    long k = std::lround(tau_s / half_h_s_);
-    if (k < 0) k = 0;
+    // Round to nearest by truncation of a non-negative value (std::lround is a library call).
+    const double scaled = tau_s * inv_half_h_ + 0.5;
+    int k = scaled > 0.0 ? static_cast<int>(scaled) : 0;
     if (k >= count_) k = count_ - 1;
     return table_[static_cast<std::size_t>(k)];
   }
 
  private:
   std::array<Eigen::Vector2d, 2 * kMaxSubSteps + 1> table_{};
-  double half_h_s_ = 1.0;
+  double inv_half_h_ = 1.0;
   int count_ = 1;
 };
 

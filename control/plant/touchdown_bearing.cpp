@@ -5,16 +5,13 @@
 
 namespace ambd::plant {
 
-ContactForce TouchdownBearing::force(const Eigen::Vector2d& position_m,
-                                     const Eigen::Vector2d& velocity_m_s,
-                                     double spin_rad_s) const noexcept {
+ContactForce TouchdownBearing::in_contact(const Eigen::Vector2d& position_m,
+                                          const Eigen::Vector2d& velocity_m_s,
+                                          double spin_rad_s) const noexcept {
   ContactForce out;
-  // The common case, well inside the ring, without a square root.
-  const double clearance2 = p_.clearance_m * p_.clearance_m;
-  if (!(position_m.squaredNorm() > clearance2)) return out;
   const double r = position_m.norm();
   const double penetration_m = r - p_.clearance_m;
-  if (!(penetration_m > 0.0)) return out;  // also false for NaN: no contact force from NaN
+  if (!(penetration_m > 0.0)) return out;  // rounding at the very edge
   out.in_contact = true;
   const Eigen::Vector2d n = position_m / r;
   const Eigen::Vector2d t(-n.y(), n.x());

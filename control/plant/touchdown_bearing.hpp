@@ -36,19 +36,30 @@ struct ContactForce {
 class TouchdownBearing {
  public:
   TouchdownBearing() = default;
-  explicit TouchdownBearing(const TouchdownParams& params) noexcept : p_(params) {}
+  explicit TouchdownBearing(const TouchdownParams& params) noexcept
+      : p_(params), clearance2_m2_(params.clearance_m * params.clearance_m) {}
 
   /// Real-time safe. Contact force for journal position position_m and velocity
   /// velocity_m_s at this plane, with the rotor spinning at spin_rad_s (positive: from +x
   /// towards +y).
   [[nodiscard]] ContactForce force(const Eigen::Vector2d& position_m,
                                    const Eigen::Vector2d& velocity_m_s,
-                                   double spin_rad_s) const noexcept;
+                                   double spin_rad_s) const noexcept {
+    // The common case, well inside the ring, inline and without a square root; false for
+    // NaN too (no contact force from NaN).
+    if (!(position_m.squaredNorm() > clearance2_m2_)) return {};
+    return in_contact(position_m, velocity_m_s, spin_rad_s);
+  }
 
   [[nodiscard]] const TouchdownParams& params() const noexcept { return p_; }
 
  private:
+  [[nodiscard]] ContactForce in_contact(const Eigen::Vector2d& position_m,
+                                        const Eigen::Vector2d& velocity_m_s,
+                                        double spin_rad_s) const noexcept;
+
   TouchdownParams p_;
+  double clearance2_m2_ = p_.clearance_m * p_.clearance_m;
 };
 
 }  // namespace ambd::plant
