@@ -1,0 +1,158 @@
+#include "control/plant/hybrid_bearing.hpp"
+
+#include <cmath>
+#include <complex>
+
+namespace ambd::plant {
+namespace {
+
+// One axis of eqs (4)/(5), written once for both axes: `own` is the axis whose force this is,
+// `other` the perpendicular one. Templated so that the Jacobian can differentiate the very same
+// expressions by complex step.
+template <typename T>
+struct Coefficients {
+  T own_current;
+  T cross_current;
+  T displacement;
+};
+
+template <typename T>
+Coefficients<T> axis_coefficients(double current_group, double displacement_group, double gap_m,
+                                  T own, T other) noexcept {
+  const double gap2 = gap_m * gap_m;
+  const T d = 2.0 * gap2 - own * own - other * other;
+  const T denominator = gap_m * d * d;
+  const T other_term = gap2 - other * other;
+  return {current_group * other_term * (2.0 * gap2 + own * own - other * other) / denominator,
+          -2.0 * current_group * own * other * other_term / denominator,
+          displacement_group * other_term * other_term / denominator};
+}
+
+// Eq (3) plus (6) for one axis.
+template <typename T>
+T axis_total_force(const Coefficients<T>& c, T own_m, T own_current_A, T other_current_A,
+                   T passive_m, double passive_stiffness_N_per_m) noexcept {
+  return c.own_current * own_current_A + c.cross_current * other_current_A +
+         c.displacement * own_m + passive_stiffness_N_per_m * passive_m;
+}
+
+struct Position {
+  double x_m;
+  double y_m;
+};
+
+// The formulas diverge at x^2 + y^2 = 2 X0^2 and lose meaning past the pole faces; keep the
+// evaluation point on or inside the circle of radius X0.
+Position clamp_to_gap(double x_m, double y_m, double gap_m) noexcept {
+  const double r2 = x_m * x_m + y_m * y_m;
+  if (!(r2 > gap_m * gap_m)) return {x_m, y_m};
+  const double scale = gap_m / std::sqrt(r2);
+  return {x_m * scale, y_m * scale};
+}
+
+}  // namespace
+
+CurrentAmplifierConstants current_amplifier_constants(const HybridBearingParams& params) noexcept {
+  const double k_mc = 1.0 / params.coil_resistance_ohm;
+  const double coil_time_constant_s = params.coil_inductance_H / params.coil_resistance_ohm;
+  const double loop = 1.0 + params.amp_kp_V_per_V * k_mc * params.amp_current_feedback_V_per_A;
+  return {params.amp_kp_V_per_V * k_mc / loop, coil_time_constant_s / loop};
+}
+
+double amplifier_voltage_for_current_ref(const CurrentAmplifierConstants& amplifier,
+                                         double current_ref_A) noexcept {
+  return current_ref_A / amplifier.gain_A_per_V;
+}
+
+double amplifier_current_rate(const CurrentAmplifierConstants& amplifier, double voltage_V,
+                              double current_A) noexcept {
+  return (amplifier.gain_A_per_V * voltage_V - current_A) / amplifier.time_constant_s;
+}
+
+HybridBearing::HybridBearing(const HybridBearingParams& params) noexcept
+    : params_(params),
+      mmf_A_(params.coercivity_A_per_m * params.magnet_length_m),
+      permeance_H_(params.mu0_H_per_m * params.magnet_relative_permeability *
+                   params.magnet_area_m2 / params.magnet_length_m),
+      current_group_(4.0 * params.turns * mmf_A_ * permeance_H_),
+      displacement_group_(mmf_A_ * permeance_H_ * mmf_A_ * permeance_H_ /
+                          (params.mu0_H_per_m * params.pole_area_m2)),
+      amplifier_(current_amplifier_constants(params)) {}
+
+ForceCoefficients HybridBearing::coefficients(double x_m, double y_m) const noexcept {
+  const Position p = clamp_to_gap(x_m, y_m, params_.air_gap_m);
+  const auto cx =
+      axis_coefficients(current_group_, displacement_group_, params_.air_gap_m, p.x_m, p.y_m);
+  const auto cy =
+      axis_coefficients(current_group_, displacement_group_, params_.air_gap_m, p.y_m, p.x_m);
+  return {{cx.own_current, cx.cross_current, cx.displacement},
+          {cy.own_current, cy.cross_current, cy.displacement}};
+}
+
+BearingForce HybridBearing::force(double x_m, double y_m, double current_x_A, double current_y_A,
+                                  double passive_x_m, double passive_y_m) const noexcept {
+  const Position p = clamp_to_gap(x_m, y_m, params_.air_gap_m);
+  const ForceCoefficients c = coefficients(p.x_m, p.y_m);
+  const double k_pr = params_.passive_stiffness_N_per_m;
+  BearingForce f;
+  f.x.own_current_N = c.x.own_current_N_per_A * current_x_A;
+  f.x.cross_current_N = c.x.cross_current_N_per_A * current_y_A;
+  f.x.displacement_N = c.x.displacement_N_per_m * p.x_m;
+  f.x.passive_N = k_pr * passive_x_m;
+  f.x.total_N = f.x.own_current_N + f.x.cross_current_N + f.x.displacement_N + f.x.passive_N;
+  f.y.own_current_N = c.y.own_current_N_per_A * current_y_A;
+  f.y.cross_current_N = c.y.cross_current_N_per_A * current_x_A;
+  f.y.displacement_N = c.y.displacement_N_per_m * p.y_m;
+  f.y.passive_N = k_pr * passive_y_m;
+  f.y.total_N = f.y.own_current_N + f.y.cross_current_N + f.y.displacement_N + f.y.passive_N;
+  return f;
+}
+
+Eigen::Matrix<double, 2, 4> HybridBearing::force_jacobian(double x_m, double y_m,
+                                                          double current_x_A,
+                                                          double current_y_A) const noexcept {
+  // Complex step: f(v + i h e_k) has imaginary part h df/dv_k + O(h^3) with no subtractive
+  // cancellation, so h can be tiny and the result is exact to rounding.
+  using C = std::complex<double>;
+  const double h_position_m = 1e-20 * params_.air_gap_m;
+  const double h_current_A = 1e-20;
+  const double k_pr = params_.passive_stiffness_N_per_m;
+  Eigen::Matrix<double, 2, 4> jacobian;
+  for (int k = 0; k < 4; ++k) {
+    const double h = k < 2 ? h_position_m : h_current_A;
+    const C x{x_m, k == 0 ? h : 0.0};
+    const C y{y_m, k == 1 ? h : 0.0};
+    const C ix{current_x_A, k == 2 ? h : 0.0};
+    const C iy{current_y_A, k == 3 ? h : 0.0};
+    const double gap_m = params_.air_gap_m;
+    const auto cx = axis_coefficients(current_group_, displacement_group_, gap_m, x, y);
+    const auto cy = axis_coefficients(current_group_, displacement_group_, gap_m, y, x);
+    // The passive displacement moves with the rotor, so it differentiates like x (or y).
+    jacobian(0, k) = axis_total_force(cx, x, ix, iy, x, k_pr).imag() / h;
+    jacobian(1, k) = axis_total_force(cy, y, iy, ix, y, k_pr).imag() / h;
+  }
+  return jacobian;
+}
+
+bool HybridBearing::currents_for_force(double x_m, double y_m, double passive_x_m,
+                                       double passive_y_m, double force_x_N, double force_y_N,
+                                       double& current_x_A, double& current_y_A) const noexcept {
+  const Position p = clamp_to_gap(x_m, y_m, params_.air_gap_m);
+  const ForceCoefficients c = coefficients(p.x_m, p.y_m);
+  const double k_pr = params_.passive_stiffness_N_per_m;
+  // [own_x cross_x; cross_y own_y] [i_x; i_y] = wanted force - current-free force
+  const double rhs_x = force_x_N - c.x.displacement_N_per_m * p.x_m - k_pr * passive_x_m;
+  const double rhs_y = force_y_N - c.y.displacement_N_per_m * p.y_m - k_pr * passive_y_m;
+  const double det = c.x.own_current_N_per_A * c.y.own_current_N_per_A -
+                     c.x.cross_current_N_per_A * c.y.cross_current_N_per_A;
+  const double scale = current_group_ / params_.air_gap_m;  // k_ix at the centre, up to 2x
+  if (!(std::abs(det) > 1e-12 * scale * scale)) return false;
+  const double ix = (rhs_x * c.y.own_current_N_per_A - c.x.cross_current_N_per_A * rhs_y) / det;
+  const double iy = (c.x.own_current_N_per_A * rhs_y - c.y.cross_current_N_per_A * rhs_x) / det;
+  if (!std::isfinite(ix) || !std::isfinite(iy)) return false;
+  current_x_A = ix;
+  current_y_A = iy;
+  return true;
+}
+
+}  // namespace ambd::plant
