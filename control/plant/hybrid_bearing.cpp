@@ -21,11 +21,12 @@ Coefficients<T> axis_coefficients(double current_group, double displacement_grou
                                   T own, T other) noexcept {
   const double gap2 = gap_m * gap_m;
   const T d = 2.0 * gap2 - own * own - other * other;
-  const T denominator = gap_m * d * d;
+  const T inv_denominator = 1.0 / (gap_m * d * d);
   const T other_term = gap2 - other * other;
-  return {current_group * other_term * (2.0 * gap2 + own * own - other * other) / denominator,
-          -2.0 * current_group * own * other * other_term / denominator,
-          displacement_group * other_term * other_term / denominator};
+  const T current_part = current_group * other_term * inv_denominator;
+  return {current_part * (2.0 * gap2 + own * own - other * other),
+          -2.0 * current_part * own * other,
+          displacement_group * other_term * other_term * inv_denominator};
 }
 
 // Eq (3) plus (6) for one axis.
@@ -48,6 +49,11 @@ Position clamp_to_gap(double x_m, double y_m, double gap_m) noexcept {
   if (!(r2 > gap_m * gap_m)) return {x_m, y_m};
   const double scale = gap_m / std::sqrt(r2);
   return {x_m * scale, y_m * scale};
+}
+
+// Eqs (4)/(5) take the position from the magnetic centre.
+Position from_magnetic_centre(const HybridBearingParams& p, double x_m, double y_m) noexcept {
+  return clamp_to_gap(x_m - p.magnetic_centre_x_m, y_m - p.magnetic_centre_y_m, p.air_gap_m);
 }
 
 }  // namespace
@@ -80,30 +86,29 @@ HybridBearing::HybridBearing(const HybridBearingParams& params) noexcept
       amplifier_(current_amplifier_constants(params)) {}
 
 ForceCoefficients HybridBearing::coefficients(double x_m, double y_m) const noexcept {
-  const Position p = clamp_to_gap(x_m, y_m, params_.air_gap_m);
-  const auto cx =
-      axis_coefficients(current_group_, displacement_group_, params_.air_gap_m, p.x_m, p.y_m);
-  const auto cy =
-      axis_coefficients(current_group_, displacement_group_, params_.air_gap_m, p.y_m, p.x_m);
+  const Position p = from_magnetic_centre(params_, x_m, y_m);
+  const double gap_m = params_.air_gap_m;
+  const auto cx = axis_coefficients(current_group_, displacement_group_, gap_m, p.x_m, p.y_m);
+  const auto cy = axis_coefficients(current_group_, displacement_group_, gap_m, p.y_m, p.x_m);
   return {{cx.own_current, cx.cross_current, cx.displacement},
           {cy.own_current, cy.cross_current, cy.displacement}};
 }
 
-BearingForce HybridBearing::force(double x_m, double y_m, double current_x_A, double current_y_A,
-                                  double passive_x_m, double passive_y_m) const noexcept {
-  const Position p = clamp_to_gap(x_m, y_m, params_.air_gap_m);
-  const ForceCoefficients c = coefficients(p.x_m, p.y_m);
+BearingForce HybridBearing::force(double x_m, double y_m, double current_x_A,
+                                  double current_y_A) const noexcept {
+  const Position p = from_magnetic_centre(params_, x_m, y_m);
+  const ForceCoefficients c = coefficients(x_m, y_m);
   const double k_pr = params_.passive_stiffness_N_per_m;
   BearingForce f;
   f.x.own_current_N = c.x.own_current_N_per_A * current_x_A;
   f.x.cross_current_N = c.x.cross_current_N_per_A * current_y_A;
   f.x.displacement_N = c.x.displacement_N_per_m * p.x_m;
-  f.x.passive_N = k_pr * passive_x_m;
+  f.x.passive_N = k_pr * x_m;
   f.x.total_N = f.x.own_current_N + f.x.cross_current_N + f.x.displacement_N + f.x.passive_N;
   f.y.own_current_N = c.y.own_current_N_per_A * current_y_A;
   f.y.cross_current_N = c.y.cross_current_N_per_A * current_x_A;
   f.y.displacement_N = c.y.displacement_N_per_m * p.y_m;
-  f.y.passive_N = k_pr * passive_y_m;
+  f.y.passive_N = k_pr * y_m;
   f.y.total_N = f.y.own_current_N + f.y.cross_current_N + f.y.displacement_N + f.y.passive_N;
   return f;
 }
@@ -112,10 +117,12 @@ Eigen::Matrix<double, 2, 4> HybridBearing::force_jacobian(double x_m, double y_m
                                                           double current_x_A,
                                                           double current_y_A) const noexcept {
   // Complex step: f(v + i h e_k) has imaginary part h df/dv_k + O(h^3) with no subtractive
-  // cancellation, so h can be tiny and the result is exact to rounding.
+  // cancellation, so h can be tiny and the result is exact to rounding. (No clamp here: it is
+  // not analytic; analysis points lie inside the gap.)
   using C = std::complex<double>;
   const double h_position_m = 1e-20 * params_.air_gap_m;
   const double h_current_A = 1e-20;
+  const double gap_m = params_.air_gap_m;
   const double k_pr = params_.passive_stiffness_N_per_m;
   Eigen::Matrix<double, 2, 4> jacobian;
   for (int k = 0; k < 4; ++k) {
@@ -124,28 +131,26 @@ Eigen::Matrix<double, 2, 4> HybridBearing::force_jacobian(double x_m, double y_m
     const C y{y_m, k == 1 ? h : 0.0};
     const C ix{current_x_A, k == 2 ? h : 0.0};
     const C iy{current_y_A, k == 3 ? h : 0.0};
-    const double gap_m = params_.air_gap_m;
-    const auto cx = axis_coefficients(current_group_, displacement_group_, gap_m, x, y);
-    const auto cy = axis_coefficients(current_group_, displacement_group_, gap_m, y, x);
-    // The passive displacement moves with the rotor, so it differentiates like x (or y).
-    jacobian(0, k) = axis_total_force(cx, x, ix, iy, x, k_pr).imag() / h;
-    jacobian(1, k) = axis_total_force(cy, y, iy, ix, y, k_pr).imag() / h;
+    const C mx = x - params_.magnetic_centre_x_m;
+    const C my = y - params_.magnetic_centre_y_m;
+    const auto cx = axis_coefficients(current_group_, displacement_group_, gap_m, mx, my);
+    const auto cy = axis_coefficients(current_group_, displacement_group_, gap_m, my, mx);
+    jacobian(0, k) = axis_total_force(cx, mx, ix, iy, x, k_pr).imag() / h;
+    jacobian(1, k) = axis_total_force(cy, my, iy, ix, y, k_pr).imag() / h;
   }
   return jacobian;
 }
 
-bool HybridBearing::currents_for_force(double x_m, double y_m, double passive_x_m,
-                                       double passive_y_m, double force_x_N, double force_y_N,
+bool HybridBearing::currents_for_force(double x_m, double y_m, double force_x_N, double force_y_N,
                                        double& current_x_A, double& current_y_A) const noexcept {
-  const Position p = clamp_to_gap(x_m, y_m, params_.air_gap_m);
-  const ForceCoefficients c = coefficients(p.x_m, p.y_m);
-  const double k_pr = params_.passive_stiffness_N_per_m;
   // [own_x cross_x; cross_y own_y] [i_x; i_y] = wanted force - current-free force
-  const double rhs_x = force_x_N - c.x.displacement_N_per_m * p.x_m - k_pr * passive_x_m;
-  const double rhs_y = force_y_N - c.y.displacement_N_per_m * p.y_m - k_pr * passive_y_m;
+  const ForceCoefficients c = coefficients(x_m, y_m);
+  const BearingForce free = force(x_m, y_m, 0.0, 0.0);
+  const double rhs_x = force_x_N - free.x.total_N;
+  const double rhs_y = force_y_N - free.y.total_N;
   const double det = c.x.own_current_N_per_A * c.y.own_current_N_per_A -
                      c.x.cross_current_N_per_A * c.y.cross_current_N_per_A;
-  const double scale = current_group_ / params_.air_gap_m;  // k_ix at the centre, up to 2x
+  const double scale = current_group_ / params_.air_gap_m;  // of the order of k_ix
   if (!(std::abs(det) > 1e-12 * scale * scale)) return false;
   const double ix = (rhs_x * c.y.own_current_N_per_A - c.x.cross_current_N_per_A * rhs_y) / det;
   const double iy = (c.x.own_current_N_per_A * rhs_y - c.y.cross_current_N_per_A * rhs_x) / det;
@@ -153,6 +158,12 @@ bool HybridBearing::currents_for_force(double x_m, double y_m, double passive_x_
   current_x_A = ix;
   current_y_A = iy;
   return true;
+}
+
+bool HybridBearing::equilibrium_currents(double x_m, double y_m, double& current_x_A,
+                                         double& current_y_A) const noexcept {
+  const double weight_N = params_.rotor_mass_kg * params_.gravity_m_s2;
+  return currents_for_force(x_m, y_m, 0.0, weight_N, current_x_A, current_y_A);
 }
 
 }  // namespace ambd::plant

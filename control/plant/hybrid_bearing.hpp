@@ -3,18 +3,21 @@
 // bearing whose bias flux comes from a permanent magnet, with the nonlinear current and
 // displacement stiffnesses of eqs (4)/(5) that couple x and y, a passive permanent-magnet
 // bearing (6) and a current-loop amplifier (7). Pure functions of the rotor position and the
-// coil currents; the rotor, sensor and touchdown bearing live in model B (model_b.hpp).
+// coil currents; the rotor's motion, sensors and touchdown bearing live in model B (model_b.hpp).
 //
-// Conventions. x and y are the rotor position relative to the magnetic centre of the active
-// bearing, the point where the permanent-magnet force vanishes. Forces are on the rotor, positive
-// along +x/+y. k_x > 0 is a negative (destabilising) stiffness: f = ... + k_x x pushes the rotor
-// away from the centre, as in eq (3). A positive coil current pushes the rotor towards +x/+y.
+// Conventions. Positions x, y are the rotor's displacement from the geometric bearing centre,
+// which is the sensor zero. The permanent-magnet force vanishes at the magnetic centre, which
+// magnetic asymmetry puts at (magnetic_centre_x_m, magnetic_centre_y_m); eqs (4)/(5) are
+// evaluated at the position relative to it. The passive bearing (6) acts about the geometric
+// centre. Forces are on the rotor, positive along +x/+y. k_x > 0 is a negative (destabilising)
+// stiffness: f = ... + k_x x pushes the rotor away from the centre, as in eq (3). A positive
+// coil current pushes the rotor towards +x/+y.
 #include <Eigen/Core>
 
 namespace ambd::plant {
 
-/// Parameters of paper B's bearing (Table 1 and text) plus what the paper leaves out.
-/// config/plants/paper_b.json gives each value with its unit and source.
+/// Parameters of paper B's rotor and bearing (Table 1 and text) plus what the paper leaves
+/// out. config/plants/paper_b.json gives each value with its unit and source.
 struct HybridBearingParams {
   double turns = 120.0;                  ///< N, coil turns
   double coercivity_A_per_m = 796000.0;  ///< H_c of the permanent magnet
@@ -30,6 +33,10 @@ struct HybridBearingParams {
   double amp_current_feedback_V_per_A = 10.0;  ///< i_co, current-feedback gain of the loop
   double rotor_mass_kg = 20.0;                 ///< m (assumed: not in the paper)
   double passive_stiffness_N_per_m = 0.0;      ///< k_pr of eq (6), same sign convention as k_x
+  /// Where the bias force vanishes, from the geometric centre (assumed: not in the paper).
+  double magnetic_centre_x_m = 0.0;
+  double magnetic_centre_y_m = 0.0;
+  double gravity_m_s2 = 9.81;  ///< along -y (spin axis horizontal), carried by a y bias current
 };
 
 /// The three coefficients of one axis's active force, eq (3):
@@ -50,7 +57,7 @@ struct ForceCoefficients {
 struct AxisForce {
   double own_current_N = 0.0;    ///< k_ix i_x (x axis) or k_iy i_y (y axis)
   double cross_current_N = 0.0;  ///< k_iy i_y (x axis) or k_yx i_x (y axis)
-  double displacement_N = 0.0;   ///< k_x x (x axis) or k_y y (y axis)
+  double displacement_N = 0.0;   ///< k_x x (x axis) or k_y y (y axis), about the magnetic centre
   double passive_N = 0.0;        ///< k_pr x (x axis) or k_pr y (y axis), eq (6)
   double total_N = 0.0;
 };
@@ -92,34 +99,36 @@ class HybridBearing {
   [[nodiscard]] double magnet_permeance_H() const noexcept { return permeance_H_; }
   [[nodiscard]] const CurrentAmplifierConstants& amplifier() const noexcept { return amplifier_; }
 
-  /// Real-time safe. Eqs (4)/(5) at rotor position (x_m, y_m) from the magnetic centre; the y
-  /// coefficients are the x ones with x and y swapped. The formulas hold inside the air gap:
-  /// a position beyond the circle of radius X0 (the rotor would be on the poles, where the
-  /// denominator 2 X0^2 - x^2 - y^2 would approach zero) is evaluated on that circle instead.
+  /// Real-time safe. Eqs (4)/(5) at rotor position (x_m, y_m); the y coefficients are the x
+  /// ones with x and y swapped. The formulas hold inside the air gap: a position whose distance
+  /// from the magnetic centre exceeds X0 (the rotor would be on the poles, where the
+  /// denominator 2 X0^2 - x^2 - y^2 approaches zero) is evaluated on that circle instead.
   [[nodiscard]] ForceCoefficients coefficients(double x_m, double y_m) const noexcept;
 
   /// Real-time safe. Eq (3) plus the passive force (6), each part separately, on the rotor.
-  /// The passive bearing acts about its own centre, so its displacements are passed apart
-  /// (passive_x_m, passive_y_m); model B passes the displacement from the geometric centre.
-  [[nodiscard]] BearingForce force(double x_m, double y_m, double current_x_A, double current_y_A,
-                                   double passive_x_m, double passive_y_m) const noexcept;
+  /// displacement_N is k_x times the displacement from the magnetic centre, passive_N is k_pr
+  /// times the displacement from the geometric centre.
+  [[nodiscard]] BearingForce force(double x_m, double y_m, double current_x_A,
+                                   double current_y_A) const noexcept;
 
-  /// Analysis-time: the Jacobian of the total force (x, y rows) with respect to
-  /// (x, y, i_x, i_y), at a position from the magnetic centre and coil currents; the passive
-  /// stiffness is included (its centre only shifts the force, not the Jacobian). Exact to
-  /// rounding (complex-step differentiation of the analytic eqs 3-6).
-  /// Rows: f_x, f_y; columns: x, y, i_x, i_y.
+  /// Analysis-time: the Jacobian of the total force (rows f_x, f_y) with respect to
+  /// (x, y, i_x, i_y) (columns), at a rotor position and coil currents, passive stiffness
+  /// included. Exact to rounding: complex-step differentiation of the analytic eqs (3)-(6).
   [[nodiscard]] Eigen::Matrix<double, 2, 4> force_jacobian(double x_m, double y_m,
                                                            double current_x_A,
                                                            double current_y_A) const noexcept;
 
-  /// Real-time safe. The coil currents (i_x, i_y) that make the active plus passive force equal
-  /// (force_x_N, force_y_N) at a position, from the 2x2 linear system of eq (3) (the force is
-  /// linear in the currents). Returns false, leaving the outputs untouched, if the system is
-  /// singular (only at |x| or |y| = X0).
-  [[nodiscard]] bool currents_for_force(double x_m, double y_m, double passive_x_m,
-                                        double passive_y_m, double force_x_N, double force_y_N,
+  /// Real-time safe. The coil currents (i_x, i_y) that make the total bearing force equal
+  /// (force_x_N, force_y_N) at a rotor position, from the 2x2 linear system of eq (3) (the force
+  /// is linear in the currents). Returns false, leaving the outputs untouched, if the system is
+  /// singular (a position X0 from the magnetic centre along an axis).
+  [[nodiscard]] bool currents_for_force(double x_m, double y_m, double force_x_N, double force_y_N,
                                         double& current_x_A, double& current_y_A) const noexcept;
+
+  /// Real-time safe. The currents that hold the rotor still at (x_m, y_m) against gravity
+  /// (total force (0, m g)); false as currents_for_force.
+  [[nodiscard]] bool equilibrium_currents(double x_m, double y_m, double& current_x_A,
+                                          double& current_y_A) const noexcept;
 
  private:
   HybridBearingParams params_;

@@ -85,8 +85,8 @@ TEST(HybridBearing, SwappingXAndYSwapsTheAxes) {
       EXPECT_DOUBLE_EQ(k1.x.own_current_N_per_A, k2.y.own_current_N_per_A);
       EXPECT_DOUBLE_EQ(k1.x.cross_current_N_per_A, k2.y.cross_current_N_per_A);
       EXPECT_DOUBLE_EQ(k1.x.displacement_N_per_m, k2.y.displacement_N_per_m);
-      const BearingForce f1 = b.force(a, c, 0.3, -0.2, a, c);
-      const BearingForce f2 = b.force(c, a, -0.2, 0.3, c, a);
+      const BearingForce f1 = b.force(a, c, 0.3, -0.2);
+      const BearingForce f2 = b.force(c, a, -0.2, 0.3);
       EXPECT_DOUBLE_EQ(f1.x.total_N, f2.y.total_N);
       EXPECT_DOUBLE_EQ(f1.y.total_N, f2.x.total_N);
       EXPECT_DOUBLE_EQ(f1.x.cross_current_N, f2.y.cross_current_N);
@@ -100,7 +100,7 @@ TEST(HybridBearing, CentredUnbiasedAxisFeelsNoCoupling) {
   const HybridBearing b{HybridBearingParams{}};
   for (double x : {-90.0, -20.0, 0.0, 20.0, 90.0}) {
     for (double ix : {-1.0, 0.0, 0.25, 2.0}) {
-      const BearingForce f = b.force(x * kUm, 0.0, ix, 0.0, x * kUm, 0.0);
+      const BearingForce f = b.force(x * kUm, 0.0, ix, 0.0);
       EXPECT_EQ(f.y.total_N, 0.0);
       EXPECT_EQ(f.y.cross_current_N, 0.0);
       EXPECT_EQ(f.x.cross_current_N, 0.0);
@@ -109,23 +109,55 @@ TEST(HybridBearing, CentredUnbiasedAxisFeelsNoCoupling) {
     }
   }
   // The same x motion with the rotor off-centre in y does reach y.
-  const BearingForce off = b.force(20 * kUm, 20 * kUm, 0.25, 0.0, 20 * kUm, 20 * kUm);
+  const BearingForce off = b.force(20 * kUm, 20 * kUm, 0.25, 0.0);
   EXPECT_LT(off.y.cross_current_N, -1.0);  // k_yx (-11.7 N/A) times 0.25 A
 }
 
-TEST(HybridBearing, ForcePartsAddUp) {
+TEST(HybridBearing, ForcePartsAddUpAboutTheirCentres) {
   HybridBearingParams p;
   p.passive_stiffness_N_per_m = 0.3e6;
+  p.magnetic_centre_x_m = 5 * kUm;
+  p.magnetic_centre_y_m = -8 * kUm;
   const HybridBearing b{p};
   const double x = 30 * kUm, y = -12 * kUm;
-  const BearingForce f = b.force(x, y, 0.4, -0.1, x + 5 * kUm, y);
-  const ForceCoefficients c = b.coefficients(x, y);
+  const BearingForce f = b.force(x, y, 0.4, -0.1);
+  // Eqs (4)/(5) see the position from the magnetic centre; the passive ring the geometric one.
+  HybridBearingParams centred = p;
+  centred.magnetic_centre_x_m = 0.0;
+  centred.magnetic_centre_y_m = 0.0;
+  const ForceCoefficients c = HybridBearing{centred}.coefficients(x - 5 * kUm, y + 8 * kUm);
   EXPECT_DOUBLE_EQ(f.x.own_current_N, c.x.own_current_N_per_A * 0.4);
   EXPECT_DOUBLE_EQ(f.x.cross_current_N, c.x.cross_current_N_per_A * -0.1);
-  EXPECT_DOUBLE_EQ(f.x.displacement_N, c.x.displacement_N_per_m * x);
-  EXPECT_DOUBLE_EQ(f.x.passive_N, 0.3e6 * (x + 5 * kUm));
+  EXPECT_DOUBLE_EQ(f.x.displacement_N, c.x.displacement_N_per_m * (x - 5 * kUm));
+  EXPECT_DOUBLE_EQ(f.y.displacement_N, c.y.displacement_N_per_m * (y + 8 * kUm));
+  EXPECT_DOUBLE_EQ(f.x.passive_N, 0.3e6 * x);
+  EXPECT_DOUBLE_EQ(f.y.passive_N, 0.3e6 * y);
   EXPECT_DOUBLE_EQ(f.x.total_N,
                    f.x.own_current_N + f.x.cross_current_N + f.x.displacement_N + f.x.passive_N);
+  EXPECT_DOUBLE_EQ(f.y.total_N,
+                   f.y.own_current_N + f.y.cross_current_N + f.y.displacement_N + f.y.passive_N);
+}
+
+TEST(HybridBearing, MagneticCentreIsTheForceFreePoint) {
+  HybridBearingParams p;
+  p.magnetic_centre_x_m = 12 * kUm;
+  p.magnetic_centre_y_m = -20 * kUm;
+  const HybridBearing b{p};
+  const BearingForce at_centre = b.force(12 * kUm, -20 * kUm, 0.0, 0.0);
+  EXPECT_EQ(at_centre.x.total_N, 0.0);
+  EXPECT_EQ(at_centre.y.total_N, 0.0);
+  // At the sensor zero the bias pulls the rotor away from the magnetic centre: -k_x c.
+  const BearingForce at_zero = b.force(0.0, 0.0, 0.0, 0.0);
+  EXPECT_NEAR(at_zero.x.total_N, -2.565e6 * 12 * kUm, 0.01 * 2.565e6 * 12 * kUm);
+  EXPECT_NEAR(at_zero.y.total_N, 2.565e6 * 20 * kUm, 0.01 * 2.565e6 * 20 * kUm);
+  // Holding the rotor at the sensor zero then needs currents in both axes, even without
+  // gravity: a bias that couples the axes.
+  p.gravity_m_s2 = 0.0;
+  double ix = 0.0, iy = 0.0;
+  ASSERT_TRUE(HybridBearing{p}.equilibrium_currents(0.0, 0.0, ix, iy));
+  // About k_x c / k_ix (the model-check's i_y0 = -0.044 A for a 20 um y offset).
+  EXPECT_NEAR(ix, 2.565e6 * 12 * kUm / 1154.5, 0.03 * 0.0267);
+  EXPECT_NEAR(iy, -2.565e6 * 20 * kUm / 1154.5, 0.03 * 0.0444);
 }
 
 TEST(HybridBearing, JacobianAtOriginIsTheLinearBearing) {
@@ -157,8 +189,8 @@ TEST(HybridBearing, JacobianOffCentreMatchesFiniteDifferences) {
     double minus[4] = {v[0], v[1], v[2], v[3]};
     plus[k] += h[k];
     minus[k] -= h[k];
-    const BearingForce fp = b.force(plus[0], plus[1], plus[2], plus[3], plus[0], plus[1]);
-    const BearingForce fm = b.force(minus[0], minus[1], minus[2], minus[3], minus[0], minus[1]);
+    const BearingForce fp = b.force(plus[0], plus[1], plus[2], plus[3]);
+    const BearingForce fm = b.force(minus[0], minus[1], minus[2], minus[3]);
     const double dfx = (fp.x.total_N - fm.x.total_N) / (2 * h[k]);
     const double dfy = (fp.y.total_N - fm.y.total_N) / (2 * h[k]);
     const double tol_x = 1e-6 * std::abs(j(0, k)) + (k < 2 ? 1e-1 : 1e-6);
@@ -176,12 +208,12 @@ TEST(HybridBearing, CurrentsForForceHoldTheRotor) {
   const double x = 15 * kUm, y = -30 * kUm;
   const double weight_N = 20.0 * 9.81;
   double ix = 0.0, iy = 0.0;
-  ASSERT_TRUE(b.currents_for_force(x, y, x, y, 0.0, weight_N, ix, iy));
-  const BearingForce f = b.force(x, y, ix, iy, x, y);
+  ASSERT_TRUE(b.currents_for_force(x, y, 0.0, weight_N, ix, iy));
+  const BearingForce f = b.force(x, y, ix, iy);
   EXPECT_NEAR(f.x.total_N, 0.0, 1e-9);
   EXPECT_NEAR(f.y.total_N, weight_N, 1e-9);
   // At the centre only the weight is to carry: i_y = m g / k_iy(0,0), i_x = 0.
-  ASSERT_TRUE(b.currents_for_force(0.0, 0.0, 0.0, 0.0, 0.0, weight_N, ix, iy));
+  ASSERT_TRUE(b.equilibrium_currents(0.0, 0.0, ix, iy));
   EXPECT_NEAR(iy, weight_N / b.coefficients(0.0, 0.0).y.own_current_N_per_A, 1e-12);
   EXPECT_NEAR(ix, 0.0, 1e-15);
   EXPECT_NEAR(iy, 0.170, 0.001);  // model-check: i_y0 = 0.170 A for 20 kg
@@ -192,7 +224,7 @@ TEST(HybridBearing, OnThePoleFaceTheYCoilHasNoGrip) {
   const HybridBearingParams p;
   const HybridBearing b{p};
   double ix = 7.0, iy = 7.0;
-  EXPECT_FALSE(b.currents_for_force(p.air_gap_m, 0.0, 0.0, 0.0, 0.0, 1.0, ix, iy));
+  EXPECT_FALSE(b.currents_for_force(p.air_gap_m, 0.0, 0.0, 1.0, ix, iy));
   EXPECT_EQ(ix, 7.0);
   EXPECT_EQ(iy, 7.0);
 }
@@ -207,7 +239,7 @@ TEST(HybridBearing, PositionsBeyondTheGapAreEvaluatedOnIt) {
   EXPECT_TRUE(std::isfinite(far.x.displacement_N_per_m));
   EXPECT_DOUBLE_EQ(far.x.displacement_N_per_m, edge.x.displacement_N_per_m);
   EXPECT_DOUBLE_EQ(far.y.cross_current_N_per_A, edge.y.cross_current_N_per_A);
-  const BearingForce f = b.force(3 * x0, 0.0, 1.0, 0.0, 3 * x0, 0.0);
+  const BearingForce f = b.force(3 * x0, 0.0, 1.0, 0.0);
   EXPECT_TRUE(std::isfinite(f.x.total_N));
   EXPECT_DOUBLE_EQ(f.x.displacement_N, b.coefficients(x0, 0.0).x.displacement_N_per_m * x0);
 }
