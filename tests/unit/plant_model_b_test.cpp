@@ -1,40 +1,14 @@
 // Model B (paper B's nonlinear hybrid bearing) against closed forms and its own linearisation.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <new>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
 #include "control/plant/model_b.hpp"
-
-// A local count of heap allocations, for the no-allocation test below (replaces the global
-// operator new of this test binary; tests/unit/allocation_counter.hpp should take over once it
-// exists).
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-// GCC flags free() on memory from a replaced operator new once it inlines the pair; here the
-// pair is malloc/free by construction.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-#pragma GCC diagnostic pop
 
 namespace ambd::plant {
 namespace {
@@ -384,30 +358,6 @@ TEST(PlantModelB, RejectsNonPhysicalParameters) {
   ModelBParams q;
   q.bearing.rotor_mass_kg = 0.0;
   EXPECT_THROW(ModelBPlant(q, 1), std::invalid_argument);
-}
-
-TEST(PlantModelB, StepDoesNotAllocate) {
-  // Levitated under the PD, spinning with unbalance, runout and noise, an x reference that
-  // drives the rotor into the ring now and then: every path of step, sample and signals.
-  ModelBParams params;
-  params.runout = {{1, 0.5e-6, 0.0}, {3, 0.2e-6, 0.3}, {5, 0.1e-6, 0.0}};
-  params.noise = {5e-8, 2e-3};
-  params.unbalance_eccentricity_m = 1e-6;
-  ModelBPlant p(params, 3);
-  ASSERT_TRUE(p.place_rotor_in_equilibrium(0.0, 0.0));
-  p.set_speed_hz(100.0);
-  TestPd pd({p.state()(2), p.state()(5), 0.0, 0.0});
-  std::vector<double> out(p.signal_names().size());
-  const long before = g_allocations.load();
-  for (int k = 0; k < 100000; ++k) {
-    const double ref = (k / 2000) % 2 == 0 ? 0.0 : 40e-6;
-    const AxisArray cmd = pd.step(p.sample(), {ref, 0.0, 0.0, 0.0});
-    p.step(kTs, cmd);
-    p.signals(out);
-  }
-  EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_TRUE(p.finite());
-  EXPECT_NEAR(p.time_s(), 10.0, 1e-6);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "control/plant/model_b.hpp"
 #include "control/plant/point_mass_plant.hpp"
 #include "control/plant/rigid_rotor_plant.hpp"
 
@@ -120,6 +121,18 @@ TEST(PlantNoAllocation, ModelCStepSampleSignals) {
   params.noise = {5e-8, 2e-3};
   RigidRotorPlant p(params, 3);
   p.place_rotor(Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero());
+  EXPECT_EQ(allocations_in_loop(p), 0);
+  EXPECT_GT(p.touchdowns(), 0);
+}
+
+TEST(PlantNoAllocation, ModelBStepSampleSignals) {
+  // Model B evaluates the nonlinear bearing force (eqs 3-6) at every RK4 stage.
+  ModelBParams params;
+  params.unbalance_eccentricity_m = 1.33e-6;
+  params.runout = {{1, 0.2e-6, 0.0}, {3, 0.157e-6, 0.0}, {5, 0.09e-6, 0.0}};
+  params.noise = {5e-8, 2e-3};
+  ModelBPlant p(params, 3);
+  p.place_rotor(0.0, 0.0);
   EXPECT_EQ(allocations_in_loop(p), 0);
   EXPECT_GT(p.touchdowns(), 0);
 }
