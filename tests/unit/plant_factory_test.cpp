@@ -130,9 +130,8 @@ TEST(PlantFactory, RangesAreChecked) {
   EXPECT_NE(gap.find("must be below the clearance"), std::string::npos) << gap;
 }
 
-TEST(PlantFactory, ModelBIsNotBuiltYet) {
-  const std::string msg = error_of("{\"plant\": {\n \"model\": \"B\"}}");
-  EXPECT_NE(msg.find("t.json:2: /plant/model: model B not built yet"), std::string::npos) << msg;
+TEST(PlantFactory, UnknownModelIsRejected) {
+  // Model B's own factory tests: plant_model_b_factory_test.cpp.
   EXPECT_NE(error_of(R"({"plant": {"model": "D"}})").find("must be one of"), std::string::npos);
 }
 
