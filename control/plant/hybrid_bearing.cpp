@@ -6,9 +6,10 @@
 namespace ambd::plant {
 namespace {
 
-// One axis of eqs (4)/(5), written once for both axes: `own` is the axis whose force this is,
-// `other` the perpendicular one. Templated so that the Jacobian can differentiate the very same
-// expressions by complex step.
+// Eqs (4)/(5) for both axes at once (they share the denominator X0 (2 X0^2 - x^2 - y^2)^2, so
+// one division serves both). Templated so that the Jacobian can differentiate the very same
+// expressions by complex step. Written symmetrically: swapping x and y swaps the results
+// exactly, to the last bit.
 template <typename T>
 struct Coefficients {
   T own_current;
@@ -17,16 +18,31 @@ struct Coefficients {
 };
 
 template <typename T>
-Coefficients<T> axis_coefficients(double current_group, double displacement_group, double gap_m,
-                                  T own, T other) noexcept {
-  const double gap2 = gap_m * gap_m;
-  const T d = 2.0 * gap2 - own * own - other * other;
-  const T inv_denominator = 1.0 / (gap_m * d * d);
-  const T other_term = gap2 - other * other;
+struct BothAxes {
+  Coefficients<T> x;
+  Coefficients<T> y;
+};
+
+template <typename T>
+Coefficients<T> one_axis(double current_group, double displacement_group, double gap2, T own2,
+                         T other2, T xy, T inv_denominator) noexcept {
+  const T other_term = gap2 - other2;  // X0^2 - y^2 for the x axis
   const T current_part = current_group * other_term * inv_denominator;
-  return {current_part * (2.0 * gap2 + own * own - other * other),
-          -2.0 * current_part * own * other,
+  return {current_part * (2.0 * gap2 + (own2 - other2)), -2.0 * current_part * xy,
           displacement_group * other_term * other_term * inv_denominator};
+}
+
+template <typename T>
+BothAxes<T> both_axes(double current_group, double displacement_group, double gap_m, T x,
+                      T y) noexcept {
+  const double gap2 = gap_m * gap_m;
+  const T x2 = x * x;
+  const T y2 = y * y;
+  const T xy = x * y;
+  const T d = 2.0 * gap2 - (x2 + y2);
+  const T inv_denominator = 1.0 / (gap_m * d * d);
+  return {one_axis(current_group, displacement_group, gap2, x2, y2, xy, inv_denominator),
+          one_axis(current_group, displacement_group, gap2, y2, x2, xy, inv_denominator)};
 }
 
 // Eq (3) plus (6) for one axis.
@@ -88,26 +104,25 @@ HybridBearing::HybridBearing(const HybridBearingParams& params) noexcept
 ForceCoefficients HybridBearing::coefficients(double x_m, double y_m) const noexcept {
   const Position p = from_magnetic_centre(params_, x_m, y_m);
   const double gap_m = params_.air_gap_m;
-  const auto cx = axis_coefficients(current_group_, displacement_group_, gap_m, p.x_m, p.y_m);
-  const auto cy = axis_coefficients(current_group_, displacement_group_, gap_m, p.y_m, p.x_m);
-  return {{cx.own_current, cx.cross_current, cx.displacement},
-          {cy.own_current, cy.cross_current, cy.displacement}};
+  const auto c = both_axes(current_group_, displacement_group_, gap_m, p.x_m, p.y_m);
+  return {{c.x.own_current, c.x.cross_current, c.x.displacement},
+          {c.y.own_current, c.y.cross_current, c.y.displacement}};
 }
 
 BearingForce HybridBearing::force(double x_m, double y_m, double current_x_A,
                                   double current_y_A) const noexcept {
   const Position p = from_magnetic_centre(params_, x_m, y_m);
-  const ForceCoefficients c = coefficients(x_m, y_m);
+  const auto c = both_axes(current_group_, displacement_group_, params_.air_gap_m, p.x_m, p.y_m);
   const double k_pr = params_.passive_stiffness_N_per_m;
   BearingForce f;
-  f.x.own_current_N = c.x.own_current_N_per_A * current_x_A;
-  f.x.cross_current_N = c.x.cross_current_N_per_A * current_y_A;
-  f.x.displacement_N = c.x.displacement_N_per_m * p.x_m;
+  f.x.own_current_N = c.x.own_current * current_x_A;
+  f.x.cross_current_N = c.x.cross_current * current_y_A;
+  f.x.displacement_N = c.x.displacement * p.x_m;
   f.x.passive_N = k_pr * x_m;
   f.x.total_N = f.x.own_current_N + f.x.cross_current_N + f.x.displacement_N + f.x.passive_N;
-  f.y.own_current_N = c.y.own_current_N_per_A * current_y_A;
-  f.y.cross_current_N = c.y.cross_current_N_per_A * current_x_A;
-  f.y.displacement_N = c.y.displacement_N_per_m * p.y_m;
+  f.y.own_current_N = c.y.own_current * current_y_A;
+  f.y.cross_current_N = c.y.cross_current * current_x_A;
+  f.y.displacement_N = c.y.displacement * p.y_m;
   f.y.passive_N = k_pr * y_m;
   f.y.total_N = f.y.own_current_N + f.y.cross_current_N + f.y.displacement_N + f.y.passive_N;
   return f;
@@ -133,10 +148,9 @@ Eigen::Matrix<double, 2, 4> HybridBearing::force_jacobian(double x_m, double y_m
     const C iy{current_y_A, k == 3 ? h : 0.0};
     const C mx = x - params_.magnetic_centre_x_m;
     const C my = y - params_.magnetic_centre_y_m;
-    const auto cx = axis_coefficients(current_group_, displacement_group_, gap_m, mx, my);
-    const auto cy = axis_coefficients(current_group_, displacement_group_, gap_m, my, mx);
-    jacobian(0, k) = axis_total_force(cx, mx, ix, iy, x, k_pr).imag() / h;
-    jacobian(1, k) = axis_total_force(cy, my, iy, ix, y, k_pr).imag() / h;
+    const auto c = both_axes(current_group_, displacement_group_, gap_m, mx, my);
+    jacobian(0, k) = axis_total_force(c.x, mx, ix, iy, x, k_pr).imag() / h;
+    jacobian(1, k) = axis_total_force(c.y, my, iy, ix, y, k_pr).imag() / h;
   }
   return jacobian;
 }
