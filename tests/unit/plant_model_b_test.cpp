@@ -230,10 +230,13 @@ TEST(PlantModelB, GravityBiasTurnsAnXStepIntoYCrossTalk) {
   std::printf("20 um x step, gravity: x peak %.2f um, y excursion %.3f um\n", r20.x_peak_m / kUm,
               r20.y_excursion_m / kUm);
   EXPECT_GT(r20.x_peak_m, 20 * kUm);
-  EXPECT_GT(r20.y_excursion_m, 1 * kUm);
-  EXPECT_LT(r20.y_excursion_m, 30 * kUm);
+  // The model-check's continuous loop with a 150 us lag gives 7.76 um and a 58.6 um x peak;
+  // this discrete loop differs in its delays, so agreement within 15 % is what to expect.
+  EXPECT_NEAR(r20.y_excursion_m, 7.76 * kUm, 0.15 * 7.76 * kUm);
+  EXPECT_NEAR(r20.x_peak_m, 58.6 * kUm, 0.15 * 58.6 * kUm);
   // Second order in x: half the step gives about a quarter of the excursion.
   const StepResponse r10 = x_step(with_gravity, 10 * kUm);
+  std::printf("10 um x step, gravity: y excursion %.3f um\n", r10.y_excursion_m / kUm);
   EXPECT_NEAR(r20.y_excursion_m / r10.y_excursion_m, 4.0, 1.0);
 }
 
@@ -254,8 +257,9 @@ TEST(PlantModelB, MagneticCentreOffsetAloneMakesCrossTalk) {
   params.bearing.gravity_m_s2 = 0.0;
   params.bearing.magnetic_centre_y_m = 20 * kUm;
   const StepResponse r = x_step(params, 20 * kUm);
-  EXPECT_GT(r.y_excursion_m, 0.2 * kUm);
-  EXPECT_LT(r.y_excursion_m, 10 * kUm);
+  std::printf("20 um x step, 20 um magnetic-centre offset in y: y excursion %.3f um\n",
+              r.y_excursion_m / kUm);
+  EXPECT_NEAR(r.y_excursion_m, 1.75 * kUm, 0.15 * 1.75 * kUm);
 }
 
 TEST(PlantModelB, ForceSignalsAreThePartsOfEq3) {
