@@ -80,7 +80,7 @@ TEST(PlantFactoryModelB, NonPhysicalValuesAreRejectedWithTheirPlace) {
   EXPECT_NE(gap.find("must be below the air gap"), std::string::npos) << gap;
   EXPECT_NE(gap.find("t.json:"), std::string::npos) << gap;
   const std::string range = error_of(R"({"plant": {"model": "B", "overrides": {"X0": -1}}})");
-  EXPECT_NE(range.find("/plant/overrides/X0: must be in"), std::string::npos) << range;
+  EXPECT_NE(range.find("/plant/overrides/X0: must be > 0"), std::string::npos) << range;
 }
 
 }  // namespace
