@@ -27,16 +27,16 @@
 //     WriteTaps = 4 (cubic):  1.0e-5 / 8.1e-4 / 6.1e-3 / 2.3e-2  gain  990 / 552 / 141 /  43
 //     WriteTaps = 6:          4.4e-8 / 3.1e-5 / 6.4e-4 / 4.5e-3  gain 1000 / 970 / 610 / 184
 //     WriteTaps = 8:          2.0e-10/ 1.3e-6 / 7.0e-5 / 9.2e-4  gain 1000 / 999 / 935 / 521
-// (the default is 8; around 400 Hz, N = 25, its worst case is 1000 / 911 / 179 / 21). The phase of
-// G_h is below 1e-4 rad (zero at mu* = 0 and 0.5), far inside the internal-model peaks' width
-// (1 - a_f |G_h| rad), so the peaks stay on the harmonics. The tests measure these gains.
+// The default is 8; around 400 Hz (N = 25) its worst case is 1000 / 911 / 179 / 21. The phase
+// of G_h is below 1e-4 rad (zero at mu* = 0 and 0.5), far inside the internal-model peaks'
+// width (1 - a_f |G_h| rad), so the peaks stay on the harmonics. The tests measure these gains.
 //
 // Two-deep bins: every bin keeps its latest value and the one before, each with the revolution
 // it was written in. A read "one revolution ago" at angle phi takes, per bin, the value written
 // in the revolution it asks for. Without this, at low speed (more samples than bins per
 // revolution, below fs / NBins revolutions per second) the read stencil would reach bins the
-// writer has already refreshed in this revolution, and the recursion would collapse to a
-// one-sample delay. Reads from -pi to +pi around "one revolution ago" are always served.
+// writer has already refreshed in this revolution and mix this revolution's values into "one
+// revolution ago". Reads from -pi to +pi around "one revolution ago" are always served.
 //
 // The repetitive controller's internal model is accumulate():
 //     v_k = a_f * v(theta_k - 2 pi) + e_k,   stored at theta_k,
