@@ -1,5 +1,6 @@
 #include "control/pid_controller.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -37,7 +38,7 @@ void PidController::step(const Measurement& measurement, const AxisArray& positi
   for (std::size_t a = 0; a < kMaxAxes; ++a) {
     if (a < axes_) {
       const double x = measurement.displacement_m[a];
-      current_ref_A[a] = pids_[a].step(position_ref_m[a] - x, x);
+      current_ref_A[a] = pids_[a].step(position_ref_m[a] - x, x) + bias_A_[a];
     } else {
       current_ref_A[a] = 0.0;
     }
@@ -49,7 +50,15 @@ void PidController::reset() noexcept {
 }
 
 void PidController::track(const AxisArray& current_A) noexcept {
-  for (std::size_t a = 0; a < axes_; ++a) pids_[a].track(current_A[a]);
+  for (std::size_t a = 0; a < axes_; ++a) pids_[a].track(current_A[a] - bias_A_[a]);
+}
+
+bool PidController::set_bias(const AxisArray& bias_A) noexcept {
+  for (std::size_t a = 0; a < kMaxAxes; ++a) {
+    if (!std::isfinite(bias_A[a])) return false;
+  }
+  for (std::size_t a = 0; a < kMaxAxes; ++a) bias_A_[a] = a < axes_ ? bias_A[a] : 0.0;
+  return true;
 }
 
 bool PidController::set_gains(std::size_t axis, const PidGains& gains) noexcept {

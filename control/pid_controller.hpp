@@ -37,6 +37,11 @@ class PidController final : public Controller, public LinearisableController {
   /// Real-time safe gain change of one axis (see Pid::set_gains); false if refused.
   bool set_gains(std::size_t axis, const PidGains& gains) noexcept;
 
+  /// A constant feed-forward current per axis, added to the PID output (after its limit):
+  /// the bias that carries the rotor's weight where the integral action is negligible (paper
+  /// B's Ti is 143 s). track() subtracts it. Non-finite entries are refused (false).
+  bool set_bias(const AxisArray& bias_A) noexcept;
+  [[nodiscard]] const AxisArray& bias_A() const noexcept { return bias_A_; }
   /// Axis a < axes().
   [[nodiscard]] const Pid& axis(std::size_t a) const noexcept { return pids_[a]; }
   /// Analysis time: the discrete law of axis a at omega (Pid::frequency_response).
@@ -48,6 +53,7 @@ class PidController final : public Controller, public LinearisableController {
  private:
   std::size_t axes_;
   std::array<Pid, kMaxAxes> pids_;
+  AxisArray bias_A_{};
 };
 
 }  // namespace ambd::control

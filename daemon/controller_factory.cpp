@@ -45,7 +45,18 @@ std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std:
   auto pid_section = section.object("pid");
   const control::PidGains gains = read_pid_gains(pid_section, control_period_s);
   pid_section.finish();
-  return std::make_unique<control::PidController>(axes, gains, control_period_s);
+  auto controller = std::make_unique<control::PidController>(axes, gains, control_period_s);
+  if (section.has("bias_A")) {
+    auto list = section.array("bias_A");
+    if (list.size() != axes) {
+      list.fail_here("must list one current per axis (" + std::to_string(axes) + "), got " +
+                     std::to_string(list.size()));
+    }
+    control::AxisArray bias{};
+    for (std::size_t a = 0; a < axes; ++a) bias[a] = list.number(a, Range{-100.0, 100.0});
+    (void)controller->set_bias(bias);
+  }
+  return controller;
 }
 
 }  // namespace ambd::config

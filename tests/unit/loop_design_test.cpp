@@ -37,6 +37,11 @@ TEST(LoopDesign, PaperAPidFiguresAreTheRecordedOnes) {
       {"config/scenarios/levitation_pid.json", "config/controllers/pid_paper_a.json"});
 }
 
+TEST(LoopDesign, PaperBPidFiguresAreTheRecordedOnes) {
+  expect_recorded_figures_match(
+      {"config/scenarios/paper_b_pid_step_20um.json", "config/controllers/pid_paper_b.json"});
+}
+
 TEST(LoopDesign, PaperAPidMatchesTheReferenceModel) {
   const sim::Scenario s = sim::load_scenario("config/scenarios/levitation_pid.json");
   for (const auto& l : analyze_loops(s, 0.0)) {
