@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <numbers>
 
 #include "control/decibel.hpp"
@@ -104,9 +103,9 @@ SimulationResult run_scenario(Scenario& s) {
   bool landing = false;
   AxisArray levitation_start{};
   // Computation delay: the command computed from sample k reaches the amplifier delay periods
-  // later.
-  std::deque<AxisArray> delay_line(static_cast<std::size_t>(s.computation_delay_samples),
-                                   AxisArray{});
+  // later. A ring of delay slots: slot k % delay holds the command of period k - delay.
+  std::vector<AxisArray> delay_line(static_cast<std::size_t>(s.computation_delay_samples),
+                                    AxisArray{});
   std::size_t next_command = 0;
   int touchdowns_seen = plant.touchdowns();
   res.final_state = "idle";
@@ -176,9 +175,9 @@ SimulationResult run_scenario(Scenario& s) {
     }
     AxisArray applied = command;
     if (!delay_line.empty()) {
-      delay_line.push_back(command);
-      applied = delay_line.front();
-      delay_line.pop_front();
+      AxisArray& slot = delay_line[static_cast<std::size_t>(k) % delay_line.size()];
+      applied = slot;
+      slot = command;
     }
 
     for (auto& r : recorders) {
