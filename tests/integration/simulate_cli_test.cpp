@@ -150,6 +150,34 @@ TEST(SimulateCli, DivergingRunStillWritesAReport) {
   EXPECT_LT(rep.at("sim_time_s").get<double>(), 2.0);
 }
 
+// The y excursion a step or sine on x causes: the largest |y| in the window, less the level
+// before the x reference moved.
+double y_crosstalk_m(const std::string& scenario_file, const char* before, const char* during) {
+  const fs::path out = temp_path(fs::path(scenario_file).filename().string() + ".report.json");
+  const CliRun r = run_ambd("simulate " + repo(scenario_file) + " --quiet --out " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json rep = read_json(out);
+  return rep.at("windows").at(during).at("peak").at("y_true").get<double>() -
+         rep.at("windows").at(before).at("peak").at("y_true").get<double>();
+}
+
+TEST(SimulateCli, PaperBCrossTalkUnderPidMatchesThePaper) {
+  // Paper B: under PID a 20 um x step moves y by 7.6 um (simulation), a 40 um step by 21.3 um
+  // (experiment); the model check finds 7.8 um for the 20 um step with gravity on y.
+  EXPECT_NEAR(y_crosstalk_m("config/scenarios/paper_b_pid_step_20um.json", "before_step",
+                            "after_step"),
+              7.6e-6, 0.5e-6);
+  EXPECT_NEAR(y_crosstalk_m("config/scenarios/paper_b_pid_step_40um.json", "before_step",
+                            "after_step"),
+              21.3e-6, 2e-6);
+  // The 18 um sine: the paper has 4.9 um (simulation) and 8.4 um (experiment), at a frequency it
+  // does not give; 5 Hz here.
+  const double sine = y_crosstalk_m("config/scenarios/paper_b_pid_sine_18um.json", "before_sine",
+                                    "sine");
+  EXPECT_GT(sine, 4.0e-6);
+  EXPECT_LT(sine, 8.4e-6);
+}
+
 TEST(AnalyzeCli, PrintsPaperAPidLoopFigures) {
   const CliRun r = run_ambd("analyze " + repo("config/scenarios/levitation_pid.json"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
