@@ -31,11 +31,17 @@ target_include_directories(ambd_control SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
 target_link_libraries(ambd_control PUBLIC Eigen3::Eigen PRIVATE ambd_warnings)
 target_compile_definitions(ambd_control PUBLIC EIGEN_MPL2_ONLY)
 
+# supervisor/: the state machine that decides what the controller may do. Pure logic on an
+# injected clock; includes only control/ headers.
+file(GLOB AMBD_SUPERVISOR_SOURCES CONFIGURE_DEPENDS supervisor/*.cpp)
+add_library(ambd_supervisor STATIC ${AMBD_SUPERVISOR_SOURCES})
+target_link_libraries(ambd_supervisor PUBLIC ambd_control PRIVATE ambd_warnings)
+
 # daemon/: config, scenarios, the simulator, the CLI.
 file(GLOB AMBD_DAEMON_SOURCES CONFIGURE_DEPENDS daemon/*.cpp)
 list(FILTER AMBD_DAEMON_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(ambd_daemon STATIC ${AMBD_DAEMON_SOURCES})
-target_link_libraries(ambd_daemon PUBLIC ambd_control nlohmann_json::nlohmann_json
+target_link_libraries(ambd_daemon PUBLIC ambd_control ambd_supervisor nlohmann_json::nlohmann_json
                                   PRIVATE ambd_warnings)
 target_compile_definitions(ambd_daemon PUBLIC
                            AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

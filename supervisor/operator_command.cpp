@@ -1,0 +1,38 @@
+#include "supervisor/operator_command.hpp"
+
+namespace ambd::supervisor {
+
+Reason reason_of(CommandType type) noexcept {
+  switch (type) {
+    case CommandType::kLevitate:
+      return Reason::kLevitateCommand;
+    case CommandType::kLand:
+      return Reason::kLandCommand;
+    case CommandType::kEnableCompensation:
+      return Reason::kEnableCompensationCommand;
+    case CommandType::kDisableCompensation:
+      return Reason::kDisableCompensationCommand;
+    case CommandType::kSetSpeed:
+      return Reason::kSetSpeedCommand;
+    case CommandType::kReset:
+      return Reason::kResetCommand;
+  }
+  return Reason::kNone;
+}
+
+std::string to_string(const CommandReply& reply) {
+  std::string s = "command ";
+  s += std::to_string(reply.id);
+  s += ' ';
+  s += to_string(reason_of(reply.type));
+  if (reply.accepted) {
+    s += ": accepted";
+  } else {
+    s += ": refused (";
+    s += to_string(reply.reason);
+    s += ')';
+  }
+  return s;
+}
+
+}  // namespace ambd::supervisor

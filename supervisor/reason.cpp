@@ -1,0 +1,138 @@
+#include "supervisor/reason.hpp"
+
+namespace ambd::supervisor {
+
+std::string_view to_string(Reason reason) noexcept {
+  switch (reason) {
+    case Reason::kNone:
+      return "none";
+    case Reason::kSensorFault:
+      return "sensor_fault";
+    case Reason::kZoneD:
+      return "zone_d";
+    case Reason::kSaturation:
+      return "saturation";
+    case Reason::kOverrunStreak:
+      return "overrun_streak";
+    case Reason::kLevitationTimeout:
+      return "levitation_timeout";
+    case Reason::kSpeedLost:
+      return "speed_lost";
+    case Reason::kSpeedOutOfSchedule:
+      return "speed_out_of_schedule";
+    case Reason::kNotchDiverged:
+      return "notch_diverged";
+    case Reason::kLevitationComplete:
+      return "levitation_complete";
+    case Reason::kLandingComplete:
+      return "landing_complete";
+    case Reason::kRetry:
+      return "retry";
+    case Reason::kLevitateCommand:
+      return "levitate";
+    case Reason::kLandCommand:
+      return "land";
+    case Reason::kEnableCompensationCommand:
+      return "enable_compensation";
+    case Reason::kDisableCompensationCommand:
+      return "disable_compensation";
+    case Reason::kSetSpeedCommand:
+      return "set_speed";
+    case Reason::kResetCommand:
+      return "reset";
+    case Reason::kZoneC:
+      return "zone_c";
+    case Reason::kBadSample:
+      return "bad_sample";
+    case Reason::kOverrun:
+      return "overrun";
+    case Reason::kSpeedInvalid:
+      return "speed_invalid";
+    case Reason::kWrongState:
+      return "wrong_state";
+    case Reason::kSensorInvalid:
+      return "sensor_invalid";
+    case Reason::kSpeedOutOfRange:
+      return "speed_out_of_range";
+    case Reason::kInvalidParts:
+      return "invalid_parts";
+    case Reason::kPreempted:
+      return "preempted";
+  }
+  return "invalid";
+}
+
+int severity(Reason reason) noexcept {
+  switch (reason) {
+    case Reason::kSensorFault:
+      return 4;  // no control possible: coils off
+    case Reason::kZoneD:
+    case Reason::kSaturation:
+    case Reason::kOverrunStreak:
+    case Reason::kLevitationTimeout:
+      return 3;  // trip to landing
+    case Reason::kSpeedLost:
+    case Reason::kSpeedOutOfSchedule:
+    case Reason::kNotchDiverged:
+      return 2;  // compensation off
+    case Reason::kLevitationComplete:
+    case Reason::kLandingComplete:
+    case Reason::kRetry:
+      return 1;  // progress
+    case Reason::kNone:
+    case Reason::kLevitateCommand:
+    case Reason::kLandCommand:
+    case Reason::kEnableCompensationCommand:
+    case Reason::kDisableCompensationCommand:
+    case Reason::kSetSpeedCommand:
+    case Reason::kResetCommand:
+    case Reason::kZoneC:
+    case Reason::kBadSample:
+    case Reason::kOverrun:
+    case Reason::kSpeedInvalid:
+    case Reason::kWrongState:
+    case Reason::kSensorInvalid:
+    case Reason::kSpeedOutOfRange:
+    case Reason::kInvalidParts:
+    case Reason::kPreempted:
+      return 0;
+  }
+  return 0;
+}
+
+bool is_command(Reason reason) noexcept {
+  switch (reason) {
+    case Reason::kLevitateCommand:
+    case Reason::kLandCommand:
+    case Reason::kEnableCompensationCommand:
+    case Reason::kDisableCompensationCommand:
+    case Reason::kSetSpeedCommand:
+    case Reason::kResetCommand:
+      return true;
+    case Reason::kNone:
+    case Reason::kSensorFault:
+    case Reason::kZoneD:
+    case Reason::kSaturation:
+    case Reason::kOverrunStreak:
+    case Reason::kLevitationTimeout:
+    case Reason::kSpeedLost:
+    case Reason::kSpeedOutOfSchedule:
+    case Reason::kNotchDiverged:
+    case Reason::kLevitationComplete:
+    case Reason::kLandingComplete:
+    case Reason::kRetry:
+    case Reason::kZoneC:
+    case Reason::kBadSample:
+    case Reason::kOverrun:
+    case Reason::kSpeedInvalid:
+    case Reason::kWrongState:
+    case Reason::kSensorInvalid:
+    case Reason::kSpeedOutOfRange:
+    case Reason::kInvalidParts:
+    case Reason::kPreempted:
+      return false;
+  }
+  return false;
+}
+
+}  // namespace ambd::supervisor

@@ -1,0 +1,53 @@
+#pragma once
+// Why something happened: the cause of a transition, the subject of an alarm, or why an operator
+// command was refused. One enum for all three, so a zone-D alarm and the zone-D trip it may lead
+// to carry the same reason.
+#include <cstdint>
+#include <string_view>
+
+namespace ambd::supervisor {
+
+enum class Reason : std::uint8_t {
+  kNone,
+  // Automatic triggers, the event column of the transition table.
+  kSensorFault,         ///< bad (stale or non-finite) samples for bad_sample_dwell_s
+  kZoneD,               ///< ISO 14839-2 zone D (also its alarm, before the dwell)
+  kSaturation,          ///< current saturated (also its alarm, before the dwell)
+  kOverrunStreak,       ///< the loop overran overrun_streak_limit periods in a row
+  kLevitationTimeout,   ///< not centred within ramp_s + timeout_s of the levitate command
+  kSpeedLost,           ///< speed signal invalid for speed_loss_dwell_s while compensating
+  kSpeedOutOfSchedule,  ///< measured speed outside the theta schedule (also a refusal)
+  kNotchDiverged,       ///< the harmonic controller's health flag
+  kLevitationComplete,  ///< centred for settle_s after the ramp
+  kLandingComplete,     ///< the landing ramp has reached the touchdown position
+  kRetry,               ///< retry policy: the speed has left the band where it diverged
+  // Operator commands, the event column of the transition table.
+  kLevitateCommand,
+  kLandCommand,
+  kEnableCompensationCommand,
+  kDisableCompensationCommand,
+  kSetSpeedCommand,
+  kResetCommand,
+  // Alarm subjects (with kZoneD, kSaturation above).
+  kZoneC,         ///< ISO 14839-2 zone C or worse
+  kBadSample,     ///< a stale or non-finite sample
+  kOverrun,       ///< the loop is overrunning (streak > 0)
+  kSpeedInvalid,  ///< the speed signal is invalid (also a refusal)
+  // Refusals of operator commands (with kSpeedInvalid, kSpeedOutOfSchedule above).
+  kWrongState,       ///< the command has no row from the present state
+  kSensorInvalid,    ///< levitate: the displacement is bad or beyond touchdown_max_fraction
+  kSpeedOutOfRange,  ///< set_speed: not finite or outside [0, max_hz]
+  kInvalidParts,     ///< enable_compensation: no part, or stiffness without notch
+  kPreempted,        ///< an automatic transition happened in the same period
+};
+
+[[nodiscard]] std::string_view to_string(Reason reason) noexcept;
+
+/// Trigger severity, for the order of the table's rows from one state: higher first. Operator
+/// commands are 0 (considered after every automatic trigger); non-triggers are 0 too.
+[[nodiscard]] int severity(Reason reason) noexcept;
+
+/// True for the reasons that are operator commands.
+[[nodiscard]] bool is_command(Reason reason) noexcept;
+
+}  // namespace ambd::supervisor

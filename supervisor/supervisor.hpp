@@ -1,0 +1,183 @@
+#pragma once
+// The supervisor of ambd: what the controller may do this period. A pure state machine on an
+// injected clock: update(now, inputs) -> decision, its transitions one table
+// (transition_table.hpp), no I/O, no allocation, no exceptions after construction. Every start
+// begins in idle: the daemon never levitates by itself after a crash.
+//
+// Each update, in this order:
+// 1. the monitors (dwell timers, ISO zones, alarms) take the inputs;
+// 2. the automatic rows of the present state, in table order (most severe first): the first
+//    whose event occurs and whose guard holds fires;
+// 3. the operator command, if any: the first of its rows from the (possibly new) state whose
+//    guard holds fires; none -> refused with the reason (kWrongState if the state has no row
+//    for it, else the first unmet guard's). A command in a period where an automatic row
+//    fired is refused with kPreempted: the operator asked without knowing what just happened.
+// 4. the outputs of the resulting state (reference, mode, theta, speed setpoint, fade).
+// So a trip, the divergence fallback included, takes effect in the same period its condition
+// is seen (after its dwell, zero for the divergence).
+//
+// What the controller must do with a Decision (the contract of the compound controller):
+// - mode kOff: command zero current (the daemon also opens the coils).
+// - reset_controller (one period, at the levitate command): reset() before step().
+// - restart_compensation (one period, on entering compensating): reset the harmonic parts and
+//   their divergence monitor before step(), so `harmonic_diverged` of the next update is
+//   fresh (the monitor latches).
+// - mode kCompensating: run the PID with the enabled `parts`, adapting, notch phase
+//   `theta_rad` (follow it every period: it follows the measured speed).
+// - mode kPid: the PID alone; stop adapting the harmonic parts and apply their present output
+//   scaled by `compensation_weight` until it is 0. The weight falls from 1 to 0 linearly over
+//   compensation.fade_s (<= 15 ms): the current command then changes by at most
+//   |harmonic output| * Ts / fade_s per period from the fallback, instead of stepping by the
+//   whole harmonic output. The PID itself does not step: inside the compound controller it
+//   has run all along on the same error; a controller whose PID did not run (the decoupled
+//   LQR) must step() it and track() the applied current every period (PidController::track)
+//   so that it takes over from the applied current.
+// Fallback timing: the divergence flag seen at update k gives mode kPid in the decision of
+// update k (one period, 0.1 ms at 10 kHz) and weight 0 fade_s later: well inside 20 ms.
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "control/axes.hpp"
+#include "control/iso14839.hpp"
+#include "supervisor/alarm.hpp"
+#include "supervisor/alarm_latch.hpp"
+#include "supervisor/config.hpp"
+#include "supervisor/dwell_timer.hpp"
+#include "supervisor/event.hpp"
+#include "supervisor/operator_command.hpp"
+#include "supervisor/reference_ramp.hpp"
+#include "supervisor/state.hpp"
+#include "supervisor/theta_schedule.hpp"
+#include "supervisor/transition_table.hpp"
+#include "supervisor/window_peak.hpp"
+
+namespace ambd::supervisor {
+
+/// What the supervisor sees of one period.
+struct SupervisorInputs {
+  /// Sensed displacement [m] and measured current [A] per axis, measured speed [Hz]. Axes past
+  /// the config's are ignored.
+  control::Measurement measurement{};
+  bool speed_valid = false;   ///< the speed signal is present and plausible
+  bool sample_stale = false;  ///< the rig flagged this sample stale, repeated, missing or corrupt
+  /// The harmonic controller's health: its notch diverged (NotchDivergenceMonitor::tripped())
+  /// or a stability check failed. Looked at only while compensating.
+  bool harmonic_diverged = false;
+  std::array<bool, control::kMaxAxes> current_saturated{};  ///< the limiter clipped this axis
+  std::uint32_t overrun_streak = 0;        ///< periods in a row the loop overran (0: on time)
+  std::optional<OperatorCommand> command;  ///< at most one per period
+};
+
+/// What the supervisor decides for one period.
+struct Decision {
+  double t_s = 0.0;  ///< the clock this decision is for
+  State state = State::kIdle;
+  bool coils_on = false;
+  ControllerMode mode = ControllerMode::kOff;
+  CompensationParts parts{};            ///< the parts the last enable_compensation chose
+  double compensation_weight = 0.0;     ///< factor on the harmonic parts' output, [0, 1]
+  bool reset_controller = false;        ///< one period: reset the controller (levitation start)
+  bool restart_compensation = false;    ///< one period: restart the harmonic parts
+  control::AxisArray position_ref_m{};  ///< the levitation / landing ramp, else the centre
+  double theta_rad = 0.0;               ///< scheduled notch phase; held when outside the schedule
+  bool theta_scheduled = false;         ///< the measured speed is valid and inside the schedule
+  double speed_setpoint_hz = 0.0;       ///< for the drive, after the acceleration limit
+  double displacement_fraction = 0.0;   ///< the zones' peak radial displacement / clearance
+  control::IsoZone zone = control::IsoZone::kA;  ///< judged while levitated (any mode), else A
+  std::uint32_t alarms = 0;                      ///< bit(Alarm) of each active alarm
+  Reason latched_trip = Reason::kNone;           ///< the trip that faulted (or is landing) us
+  std::uint32_t retries_used = 0;
+  std::optional<CommandReply> reply;  ///< the answer to this period's command
+  EventList events;
+};
+
+class Supervisor {
+ public:
+  /// Throws std::invalid_argument with config_problem() if the config cannot be used.
+  explicit Supervisor(const SupervisorConfig& config);
+
+  /// Real-time safe: one period at now_s (monotonic; a non-finite or earlier clock is held at
+  /// the last value).
+  [[nodiscard]] Decision update(double now_s, const SupervisorInputs& inputs) noexcept;
+
+  [[nodiscard]] State state() const noexcept { return state_; }
+  [[nodiscard]] const SupervisorConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const ThetaSchedule& schedule() const noexcept { return schedule_; }
+
+ private:
+  // What one update's inputs amount to, computed once.
+  struct Assessment {
+    bool sample_good = false;
+    double max_fraction = 0.0;  // largest plane radius / clearance, this sample (if good)
+    bool any_saturated = false;
+    bool speed_valid = false;
+    std::optional<double> theta_rad;  // the schedule at the measured speed
+  };
+  // Which monitors run in a state (the sensor, saturation and overrun alarms always do).
+  struct Watch {
+    bool zones = false;
+    bool speed = false;
+    bool centring = false;
+  };
+
+  double advance_clock(double now_s) noexcept;
+  [[nodiscard]] Assessment assess(const SupervisorInputs& in) const noexcept;
+  [[nodiscard]] static Watch watch_of(State state) noexcept;
+  void update_monitors(double now, const SupervisorInputs& in, const Assessment& a,
+                       Decision& d) noexcept;
+  void raise_or_clear(Alarm alarm, bool condition, bool watched, double value, double now,
+                      Decision& d) noexcept;
+  [[nodiscard]] bool occurring(Reason event, double now, const SupervisorInputs& in,
+                               const Assessment& a) const noexcept;
+  [[nodiscard]] Reason guard_problem(Guard guard, double now, const Assessment& a,
+                                     const OperatorCommand* command) const noexcept;
+  [[nodiscard]] double value_of(Reason event, double now, const SupervisorInputs& in,
+                                const Assessment& a, const OperatorCommand* command) const noexcept;
+  void fire(const Transition& row, double now, const SupervisorInputs& in, const Assessment& a,
+            const OperatorCommand* command, Decision& d) noexcept;
+  void apply(Action action, Reason event, double now, const SupervisorInputs& in,
+             const OperatorCommand* command, Decision& d) noexcept;
+  CommandReply handle_command(const OperatorCommand& command, bool preempted, double now,
+                              const SupervisorInputs& in, const Assessment& a,
+                              Decision& d) noexcept;
+  [[nodiscard]] control::AxisArray reference_at(double now) const noexcept;
+  void write_outputs(double now, const Assessment& a, Decision& d) noexcept;
+
+  SupervisorConfig config_;
+  ThetaSchedule schedule_;
+
+  State state_ = State::kIdle;
+  bool clock_started_ = false;
+  double now_s_ = 0.0;
+  double dt_s_ = 0.0;
+
+  DwellTimer bad_sample_;
+  DwellTimer zone_d_;
+  DwellTimer saturation_;
+  DwellTimer speed_loss_;
+  DwellTimer centred_;
+  WindowPeak zone_peak_;
+  control::IsoZone zone_ = control::IsoZone::kA;
+  double last_max_fraction_ = 0.0;
+  std::array<AlarmLatch, kAlarmCount> alarms_{};
+
+  ReferenceRamp levitation_ramp_;
+  ReferenceRamp landing_ramp_;
+  control::AxisArray touchdown_m_{};
+  bool landing_after_trip_ = false;
+  Reason latched_trip_ = Reason::kNone;
+
+  CompensationParts parts_{};
+  std::uint32_t retries_used_ = 0;
+  bool diverged_speed_known_ = false;
+  double diverged_speed_hz_ = 0.0;
+  double fallback_since_s_ = 0.0;
+  double weight_ = 0.0;
+  double theta_held_rad_ = 0.0;
+
+  double speed_target_hz_ = 0.0;
+  double speed_setpoint_hz_ = 0.0;
+};
+
+}  // namespace ambd::supervisor
