@@ -1,9 +1,16 @@
 #include "daemon/controller_factory.hpp"
 
+#include <cmath>
 #include <limits>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
 
+#include "control/compound_controller.hpp"
 #include "control/pid.hpp"
 #include "control/pid_controller.hpp"
+#include "daemon/plant_params.hpp"
 
 namespace ambd::config {
 namespace {
@@ -36,26 +43,222 @@ void skip_documentation(ObjectReader& r) {
   if (r.has("loop_figures")) (void)r.raw("loop_figures");
 }
 
-}  // namespace
-
-std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std::size_t axes,
-                                                     double control_period_s) {
-  skip_documentation(section);
-  const std::string kind = section.choice("kind", {"pid"});
-  auto pid_section = section.object("pid");
-  const control::PidGains gains = read_pid_gains(pid_section, control_period_s);
-  pid_section.finish();
-  auto controller = std::make_unique<control::PidController>(axes, gains, control_period_s);
+control::AxisArray read_bias(ObjectReader& section, std::size_t axes) {
+  control::AxisArray bias{};
   if (section.has("bias_A")) {
     auto list = section.array("bias_A");
     if (list.size() != axes) {
       list.fail_here("must list one current per axis (" + std::to_string(axes) + "), got " +
                      std::to_string(list.size()));
     }
-    control::AxisArray bias{};
     for (std::size_t a = 0; a < axes; ++a) bias[a] = list.number(a, Range{-100.0, 100.0});
-    (void)controller->set_bias(bias);
   }
+  return bias;
+}
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+// Reports a part's own parameter check at the section that configured it.
+void check_part(ObjectReader& r, std::string_view problem) {
+  if (!problem.empty()) r.fail_here(std::string(problem));
+}
+
+// {"rotor": "...", "per_axis": [[{"order", "amplitude_m", "phase_deg"}, ...], ...]}: the runout
+// of every axis in the plant's form amplitude sin(order angle + phase), as a calibration reports
+// it. Every configured order must be listed once per axis.
+control::RunoutTable read_runout_table(ObjectReader& r, const control::RunoutTable& layout) {
+  control::RunoutTable table = layout;
+  (void)r.string("rotor", "");
+  (void)r.string("description", "");
+  if (r.has("source")) (void)r.raw("source");
+  auto per_axis = r.array("per_axis");
+  if (per_axis.size() != layout.axes()) {
+    per_axis.fail_here("must list the runout of every axis (" + std::to_string(layout.axes()) +
+                       "), got " + std::to_string(per_axis.size()));
+  }
+  const nlohmann::json& lists = r.value().at("per_axis");
+  for (std::size_t a = 0; a < layout.axes(); ++a) {
+    ArrayReader harmonics(r.source(), lists.at(a), r.pointer() + "/per_axis/" + std::to_string(a));
+    if (harmonics.size() != layout.order_count()) {
+      harmonics.fail_here("must list each configured runout order once (" +
+                          std::to_string(layout.order_count()) + "), got " +
+                          std::to_string(harmonics.size()));
+    }
+    std::vector<bool> seen(layout.order_count(), false);
+    for (std::size_t k = 0; k < harmonics.size(); ++k) {
+      ObjectReader h = harmonics.object(k);
+      const int order = static_cast<int>(h.integer("order", 1, control::kMaxRunoutOrder));
+      const std::size_t i = layout.index_of(order);
+      if (i == layout.order_count()) h.fail("order", "is not one of the configured runout orders");
+      if (seen[i]) h.fail("order", "is listed twice");
+      seen[i] = true;
+      const double amplitude = h.number("amplitude_m", Range{0.0, 1e-3});
+      const double phase = h.number("phase_deg", Range{-360.0, 360.0});
+      h.finish();
+      (void)table.set_sine(a, i, amplitude, phase * kDegToRad);
+    }
+  }
+  table.set_valid(true);
+  return table;
+}
+
+std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::size_t axes,
+                                                   double dt_s) {
+  control::CompoundControllerParams p;
+  if (axes != 2 && axes != 4) {
+    section.fail_here(
+        "the compound controller needs bearing planes of x/y axes (2 or 4 axes), got " +
+        std::to_string(axes));
+  }
+  p.axes = axes;
+  p.dt_s = dt_s;
+  {
+    auto pid_section = section.object("pid");
+    p.pid = read_pid_gains(pid_section, dt_s);
+    pid_section.finish();
+  }
+  p.bias_A = read_bias(section, axes);
+
+  {
+    auto plant = section.object("design_plant");
+    p.gcm.k_x_N_m = plant.number("k_x_N_m", Range{0.0, 1e10});
+    p.gcm.k_i_N_A = plant.number("k_i_N_A", Range{1e-3, 1e6});
+    p.amplifier_bandwidth_rad_s = plant.number("amplifier_bandwidth_rad_s", 0.0, Range{0.0, 1e7});
+    p.current_loop_delay_s =
+        plant.number("current_loop_delay_samples", 1.5, Range{0.0, 16.0}) * dt_s;
+    const bool has_geometry = plant.has("l_m_m") || plant.has("l_s_m");
+    if (has_geometry) {
+      if (axes != 4) plant.fail("l_m_m", "bearing and sensor planes apply to 4 axes only");
+      const double l_m = plant.number("l_m_m", kPositive);
+      const double l_s = plant.number("l_s_m", kPositive);
+      p.bearing_mix_own = 0.5 * (1.0 + l_m / l_s);
+      p.bearing_mix_other = 0.5 * (1.0 - l_m / l_s);
+    }
+    plant.finish();
+  }
+
+  if (auto parts = section.optional_object("parts")) {
+    p.parts.rc = parts->boolean("rc", true);
+    p.parts.anf = parts->boolean("anf", true);
+    p.parts.gcm = parts->boolean("gcm", true);
+    p.parts.runout = parts->boolean("runout", true);
+    if (p.parts.gcm && !(p.parts.anf && p.parts.rc)) {
+      parts->fail("gcm", "needs \"anf\" (its estimate) and \"rc\" (drives the current onto it)");
+    }
+    parts->finish();
+  }
+
+  p.rc.dt_s = dt_s;
+  if (auto rc = section.optional_object("repetitive")) {
+    p.rc.gain_A_per_A = rc->number("gain_A_per_A", p.rc.gain_A_per_A, Range{0.0, 1.0});
+    p.rc.lead_samples = rc->number("lead_samples", p.rc.lead_samples, Range{0.0, 32.0});
+    p.rc.forgetting = rc->number("forgetting", p.rc.forgetting, Range{0.0, 0.999999});
+    p.rc.q_corner_rad_s = rc->number("q_corner_rad_s", p.rc.q_corner_rad_s, kPositive);
+    p.rc.q_order = static_cast<int>(rc->integer("q_order", p.rc.q_order, 0, 2));
+    p.rc.g1_zero_rad_s = rc->number("g1_zero_rad_s", p.rc.g1_zero_rad_s, kNonNegative);
+    p.rc.dc_block_rad_s = rc->number("dc_block_rad_s", p.rc.dc_block_rad_s, kPositive);
+    p.rc.g2_zero_rad_s = rc->number("g2_zero_rad_s", p.rc.g2_zero_rad_s, kPositive);
+    p.rc.g2_pole_rad_s = rc->number("g2_pole_rad_s", p.rc.g2_pole_rad_s, kPositive);
+    p.rc.g2_order = static_cast<int>(rc->integer("g2_order", p.rc.g2_order, 0, 2));
+    p.rc.output_limit_A = rc->number("output_limit_A", p.rc.output_limit_A, kPositive);
+    p.rc.reset_speed_jump_fraction =
+        rc->number("reset_speed_jump_fraction", p.rc.reset_speed_jump_fraction, Range{0.0, 0.99});
+    check_part(*rc, control::repetitive_controller_problem(p.rc));
+    rc->finish();
+  }
+
+  p.notch.dt_s = dt_s;
+  if (auto notch = section.optional_object("notch")) {
+    p.notch.eps_rad_s = notch->number("eps_rad_s", p.notch.eps_rad_s, kNonNegative);
+    p.notch.theta_rad = notch->number("theta_deg", Range{-360.0, 360.0}) * kDegToRad;
+    check_part(*notch, control::adaptive_notch_problem(p.notch));
+    notch->finish();
+  } else if (p.parts.anf) {
+    section.fail("notch", "is required with parts.anf (theta has no safe default)");
+  }
+
+  p.gcm.dt_s = dt_s;
+  if (auto gcm = section.optional_object("stiffness_compensation")) {
+    p.gcm.eps1 = gcm->number("eps1", p.gcm.eps1, kNonNegative);
+    p.gcm_feedforward = gcm->boolean("feedforward", false);
+    p.gcm.form = gcm->choice("form", {"direct", "resonant"}, "direct") == "resonant"
+                     ? control::StiffnessCompensationForm::kResonant
+                     : control::StiffnessCompensationForm::kDirect;
+    check_part(*gcm, control::stiffness_compensation_problem(p.gcm));
+    gcm->finish();
+  }
+
+  p.calibration.dt_s = dt_s;
+  std::optional<ObjectReader> runout = section.optional_object("runout");
+  if (runout) {
+    p.runout_orders.clear();
+    auto orders = runout->array("orders");
+    for (std::size_t i = 0; i < orders.size(); ++i) {
+      p.runout_orders.push_back(static_cast<int>(orders.integer(i, 1, control::kMaxRunoutOrder)));
+      for (std::size_t j = 0; j < i; ++j) {
+        if (p.runout_orders[j] == p.runout_orders[i]) orders.fail(i, "is listed twice");
+      }
+    }
+    if (orders.size() > control::kMaxRunoutOrders) orders.fail_here("at most 8 orders");
+    p.calibration.eps_rad_s =
+        runout->number("calibration_eps_rad_s", p.calibration.eps_rad_s, kPositive);
+    p.calibration.theta_rad =
+        runout->number("calibration_theta_deg", 180.0, Range{-360.0, 360.0}) * kDegToRad;
+    check_part(*runout, control::runout_estimator_problem(p.calibration));
+  }
+
+  p.monitor.dt_s = dt_s;
+  p.monitor.drift_floor_per_s = 1e-6;
+  p.monitor.amplitude_limit = 100e-6;
+  if (auto m = section.optional_object("divergence_monitor")) {
+    p.monitor.window_s = m->number("window_s", p.monitor.window_s, kPositive);
+    p.monitor.growing_windows = static_cast<std::size_t>(
+        m->integer("growing_windows", static_cast<long>(p.monitor.growing_windows), 1, 16));
+    p.monitor.trip_growth_rate_per_s =
+        m->number("trip_growth_rate_per_s", p.monitor.trip_growth_rate_per_s, kPositive);
+    p.monitor.drift_floor_per_s =
+        m->number("drift_floor_m_per_s", p.monitor.drift_floor_per_s, kNonNegative);
+    p.monitor.amplitude_limit =
+        m->number("amplitude_limit_m", p.monitor.amplitude_limit, Range{1e-9, 1.0});
+    check_part(*m, control::notch_divergence_problem(p.monitor));
+    m->finish();
+  }
+  p.fallback_on_divergence = section.boolean("fallback_on_divergence", true);
+  p.min_speed_hz = section.number("min_speed_hz", p.min_speed_hz, Range{0.1, 5000.0});
+  p.rc_delay_s = section.number("rc_delay_s", p.rc_delay_s, Range{0.0, 10.0});
+  p.compensating_at_start = section.boolean("compensating_at_start", false);
+
+  auto controller = std::make_unique<control::CompoundController>(p);
+  if (runout && runout->has("table")) {
+    const nlohmann::json& value = runout->raw("table");
+    // Inline, or the path of a stored per-rotor table.
+    if (value.is_string()) {
+      const JsonSource tsrc = load_json_file(daemon::resolve_repo_path(value.get<std::string>()));
+      ObjectReader t(tsrc, tsrc.root, "");
+      (void)controller->load_runout_table(read_runout_table(t, controller->runout_table()));
+      t.finish();
+    } else {
+      ObjectReader t(runout->source(), value, runout->pointer() + "/table");
+      (void)controller->load_runout_table(read_runout_table(t, controller->runout_table()));
+      t.finish();
+    }
+  }
+  if (runout) runout->finish();
+  return controller;
+}
+
+}  // namespace
+
+std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std::size_t axes,
+                                                     double control_period_s) {
+  skip_documentation(section);
+  const std::string kind = section.choice("kind", {"pid", "compound"});
+  if (kind == "compound") return make_compound(section, axes, control_period_s);
+  auto pid_section = section.object("pid");
+  const control::PidGains gains = read_pid_gains(pid_section, control_period_s);
+  pid_section.finish();
+  auto controller = std::make_unique<control::PidController>(axes, gains, control_period_s);
+  if (section.has("bias_A")) (void)controller->set_bias(read_bias(section, axes));
   return controller;
 }
 

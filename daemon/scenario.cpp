@@ -1,6 +1,11 @@
 #include "daemon/scenario.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "control/compensation_control.hpp"
 
 #include "daemon/controller_factory.hpp"
 #include "daemon/json_reader.hpp"
@@ -26,11 +31,30 @@ std::size_t axis_index(ObjectReader& r, const plant::Plant& plant) {
   r.fail("axis", "must be one of this plant's axes " + list + ", got \"" + name + "\"");
 }
 
-TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s) {
+TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s,
+                          const control::CompensationControl* compensation) {
   TimedCommand c;
   c.t_s = r.number("t_s", config::Range{0.0, duration_s});
-  c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine"});
-  if (c.name == "levitate" || c.name == "land") {
+  c.name =
+      r.choice("command", {"levitate", "land", "reference", "reference_sine", "enable_compensation",
+                           "disable_compensation", "calibrate_runout", "set_notch_theta"});
+  if (c.name == "enable_compensation" || c.name == "disable_compensation" ||
+      c.name == "calibrate_runout" || c.name == "set_notch_theta") {
+    if (compensation == nullptr) {
+      r.fail("command", "needs a controller with harmonic compensation (kind \"compound\")");
+    }
+    if (c.name == "enable_compensation") {
+      c.kind = CommandKind::kEnableCompensation;
+    } else if (c.name == "disable_compensation") {
+      c.kind = CommandKind::kDisableCompensation;
+    } else if (c.name == "calibrate_runout") {
+      c.kind = CommandKind::kCalibrateRunout;
+      c.duration_s = r.number("duration_s", config::Range{1e-3, 600.0});
+    } else {
+      c.kind = CommandKind::kSetNotchTheta;
+      c.theta_rad = r.number("theta_deg", config::Range{-360.0, 360.0}) * std::numbers::pi / 180.0;
+    }
+  } else if (c.name == "levitate" || c.name == "land") {
     c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;
     c.ramp_s = r.number("ramp_s", 0.2, config::Range{0.0, 60.0});
   } else if (c.name == "reference") {
@@ -111,7 +135,9 @@ Scenario load_scenario(const std::string& path) {
   if (root.has("commands")) {
     auto commands = root.array("commands");
     for (std::size_t i = 0; i < commands.size(); ++i) {
-      s.commands.push_back(read_command(commands.object(i), *s.plant, s.duration_s));
+      s.commands.push_back(
+          read_command(commands.object(i), *s.plant, s.duration_s,
+                       dynamic_cast<const control::CompensationControl*>(s.controller.get())));
     }
     std::stable_sort(s.commands.begin(), s.commands.end(),
                      [](const TimedCommand& a, const TimedCommand& b) { return a.t_s < b.t_s; });
@@ -142,6 +168,44 @@ Scenario load_scenario(const std::string& path) {
       if (other.name == rw.name) windows.fail(i, "window name \"" + rw.name + "\" is used twice");
     }
     s.windows.push_back(std::move(rw));
+  }
+
+  // A series of back-to-back windows "<name>_000", "<name>_001", ... of length_s each from
+  // from_s to to_s: the evolution of the harmonics (convergence times) without listing them.
+  if (root.has("window_series")) {
+    auto series = root.array("window_series");
+    for (std::size_t i = 0; i < series.size(); ++i) {
+      ObjectReader w = series.object(i);
+      const std::string name = w.string("name");
+      const double from_s = w.number("from_s", config::Range{0.0, s.duration_s});
+      const double to_s = w.number("to_s", config::Range{0.0, s.duration_s});
+      const double length_s = w.number("length_s", config::Range{1e-3, s.duration_s});
+      if (to_s <= from_s) w.fail("to_s", "must be greater than from_s");
+      const auto count = static_cast<long>(std::floor((to_s - from_s) / length_s + 1e-9));
+      if (count < 1 || count > 1000) w.fail("length_s", "must give 1 to 1000 windows");
+      std::vector<int> orders;
+      if (w.has("harmonics")) {
+        auto h = w.array("harmonics");
+        for (std::size_t k = 0; k < h.size(); ++k) {
+          orders.push_back(static_cast<int>(h.integer(k, 1, 50)));
+        }
+      }
+      w.finish();
+      for (long k = 0; k < count; ++k) {
+        char suffix[16];
+        std::snprintf(suffix, sizeof suffix, "_%03ld", k);
+        ReportWindow rw;
+        rw.name = name + suffix;
+        rw.from_s = from_s + static_cast<double>(k) * length_s;
+        rw.to_s = rw.from_s + length_s;
+        rw.harmonics = orders;
+        for (const auto& other : s.windows) {
+          if (other.name == rw.name)
+            series.fail(i, "window name \"" + rw.name + "\" is used twice");
+        }
+        s.windows.push_back(std::move(rw));
+      }
+    }
   }
   root.finish();
   return s;

@@ -23,6 +23,11 @@ enum class CommandKind {
   kLand,           ///< the reference ramps back to where levitation started, then coils off
   kReference,      ///< step the position reference of one axis
   kReferenceSine,  ///< a sinusoidal position reference on one axis (added to the static one)
+  // To a controller with harmonic compensation (control::CompensationControl):
+  kEnableCompensation,   ///< switch the configured compensation parts on
+  kDisableCompensation,  ///< drop to PID only (bumpless)
+  kCalibrateRunout,      ///< slow-roll runout calibration for duration_s, then use the table
+  kSetNotchTheta,        ///< new notch phase theta_rad on every bearing plane
 };
 
 struct TimedCommand {
@@ -34,6 +39,8 @@ struct TimedCommand {
   double value_m = 0.0;      ///< reference
   double amplitude_m = 0.0;  ///< reference_sine
   double frequency_hz = 0.0;
+  double duration_s = 0.0;  ///< calibrate_runout
+  double theta_rad = 0.0;   ///< set_notch_theta
 };
 
 /// A report window: statistics and harmonics of every signal between from_s and to_s.

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "control/compensation_control.hpp"
 #include "control/decibel.hpp"
 #include "control/signal_stats.hpp"
 #include "control/spectrum.hpp"
@@ -67,6 +68,29 @@ bool all_finite(const AxisArray& v) {
   return true;
 }
 
+nlohmann::json status_json(const control::CompensationStatus& st) {
+  return {{"compensating", st.compensating}, {"suspended", st.suspended},
+          {"calibrating", st.calibrating},   {"runout_valid", st.runout_valid},
+          {"diverged", st.diverged},         {"fell_back", st.fell_back}};
+}
+
+// The table in the form a controller config's runout.table takes (docs/controller.md).
+nlohmann::json runout_json(const control::RunoutTable& t, const plant::Plant& plant) {
+  nlohmann::json per_axis = nlohmann::json::array();
+  for (std::size_t a = 0; a < t.axes(); ++a) {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t i = 0; i < t.order_count(); ++i) {
+      list.push_back({{"order", t.order(i)},
+                      {"amplitude_m", t.amplitude_m(a, i)},
+                      {"phase_deg", t.sine_phase_rad(a, i) * 180.0 / std::numbers::pi}});
+    }
+    per_axis.push_back(list);
+  }
+  nlohmann::json names = nlohmann::json::array();
+  for (const auto& n : plant.axis_names()) names.push_back(n);
+  return {{"axes", names}, {"per_axis", per_axis}};
+}
+
 }  // namespace
 
 SimulationResult run_scenario(Scenario& s) {
@@ -108,6 +132,11 @@ SimulationResult run_scenario(Scenario& s) {
                                     AxisArray{});
   std::size_t next_command = 0;
   int touchdowns_seen = plant.touchdowns();
+  // Harmonic compensation commands and state changes (null for a plain PID).
+  auto* compensation = dynamic_cast<control::CompensationControl*>(&controller);
+  control::CompensationStatus status_seen{};
+  if (compensation != nullptr) status_seen = compensation->compensation_status();
+  double calibration_end_s = -1.0;
   res.final_state = "idle";
 
   long k = 0;
@@ -155,8 +184,32 @@ SimulationResult run_scenario(Scenario& s) {
           e.detail["amplitude_m"] = c.amplitude_m;
           e.detail["frequency_hz"] = c.frequency_hz;
           break;
+        // The loader only accepts these with a CompensationControl.
+        case CommandKind::kEnableCompensation:
+          e.detail["accepted"] = compensation->enable_compensation();
+          break;
+        case CommandKind::kDisableCompensation:
+          compensation->disable_compensation();
+          break;
+        case CommandKind::kCalibrateRunout:
+          e.detail["duration_s"] = c.duration_s;
+          e.detail["accepted"] = compensation->start_runout_calibration();
+          if (e.detail["accepted"].get<bool>()) calibration_end_s = t + c.duration_s;
+          break;
+        case CommandKind::kSetNotchTheta:
+          e.detail["theta_deg"] = c.theta_rad * 180.0 / std::numbers::pi;
+          e.detail["accepted"] = compensation->set_notch_theta(c.theta_rad);
+          break;
       }
       res.events.push_back(std::move(e));
+    }
+    if (calibration_end_s >= 0.0 && t + 0.5 * Ts >= calibration_end_s) {
+      calibration_end_s = -1.0;
+      if (compensation->finish_runout_calibration()) {
+        res.events.push_back({t,
+                              "runout_calibrated",
+                              {{"table", runout_json(compensation->runout_table(), plant)}}});
+      }
     }
     if (landing && reference.ramp_done(t)) {
       coils_on = false;
@@ -167,6 +220,16 @@ SimulationResult run_scenario(Scenario& s) {
     const AxisArray ref = reference.at(t);
     AxisArray command{};
     if (coils_on) controller.step(m, ref, command);
+    if (compensation != nullptr) {
+      const control::CompensationStatus st = compensation->compensation_status();
+      if (!(st == status_seen)) {
+        const char* type = st.fell_back && !status_seen.fell_back ? "fallback_to_pid"
+                           : st.diverged && !status_seen.diverged ? "notch_diverged"
+                                                                  : "compensation_status";
+        res.events.push_back({t, type, status_json(st)});
+        status_seen = st;
+      }
+    }
     if (!all_finite(command)) {
       res.ok = false;
       res.reason =

@@ -1,0 +1,52 @@
+#pragma once
+// The commands a harmonic-compensating controller takes besides its control step: switch the
+// compensation on and off, calibrate the sensor runout, set the notch phase. The scenario
+// runner (and later the supervisor) reaches it with dynamic_cast from a control::Controller,
+// as analysis code reaches plant::Linearisable.
+//
+// Every method is real-time safe: called at a period boundary, between two step() calls.
+#include <cstdint>
+
+#include "control/runout_calibration.hpp"
+
+namespace ambd::control {
+
+/// What the controller is doing, for events and the supervisor.
+struct CompensationStatus {
+  bool compensating = false;  ///< the configured compensation parts are on (PID always is)
+  bool suspended = false;     ///< on, but held off because the speed is below its minimum
+  bool calibrating = false;   ///< a runout calibration is running (PID only, blind at its orders)
+  bool runout_valid = false;  ///< a runout table is available (calibrated or loaded)
+  bool diverged = false;      ///< the notch-divergence monitor tripped (latched)
+  bool fell_back = false;     ///< compensation was dropped to PID because of that trip
+
+  friend bool operator==(const CompensationStatus&, const CompensationStatus&) = default;
+};
+
+class CompensationControl {
+ public:
+  virtual ~CompensationControl() = default;
+
+  /// Switches the configured compensation parts on from the present (PID) state. Bumpless: the
+  /// parts start from zero. Clears a latched divergence. False (nothing changed) while a runout
+  /// calibration runs.
+  virtual bool enable_compensation() noexcept = 0;
+  /// Drops to PID only, bumplessly: the PID continues from the last command (Pid::track).
+  virtual void disable_compensation() noexcept = 0;
+
+  /// Starts a slow-roll runout calibration (drops compensation first). False if the
+  /// controller has no runout orders configured.
+  virtual bool start_runout_calibration() noexcept = 0;
+  /// Ends it: the estimate becomes the runout table. False if none was running.
+  virtual bool finish_runout_calibration() noexcept = 0;
+  /// The runout table in use (valid() false before a calibration or a load).
+  [[nodiscard]] virtual const RunoutTable& runout_table() const noexcept = 0;
+
+  /// New notch phase on every bearing plane, the notch's convention (adaptive_notch.hpp).
+  /// Bumpless. False (nothing changed) if not finite.
+  virtual bool set_notch_theta(double theta_rad) noexcept = 0;
+
+  [[nodiscard]] virtual CompensationStatus compensation_status() const noexcept = 0;
+};
+
+}  // namespace ambd::control

@@ -1,0 +1,270 @@
+#include "control/compound_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace ambd::control {
+namespace {
+
+const CompoundControllerParams& checked(const CompoundControllerParams& p) {
+  if (p.axes != 2 && p.axes != 4) {
+    throw std::invalid_argument("CompoundController: axes must be 2 or 4 (x/y bearing planes)");
+  }
+  if (p.parts.gcm && !(p.parts.anf && p.parts.rc)) {
+    throw std::invalid_argument(
+        "CompoundController: the stiffness compensation needs the notch (its estimate) and the "
+        "repetitive controller (which drives the current onto its target)");
+  }
+  if (!(std::isfinite(p.rc_delay_s) && p.rc_delay_s >= 0.0 && p.rc_delay_s <= 10.0)) {
+    throw std::invalid_argument("CompoundController: rc_delay_s must be in [0, 10]");
+  }
+  if (!(std::isfinite(p.min_speed_hz) && p.min_speed_hz > 0.0)) {
+    throw std::invalid_argument("CompoundController: min_speed_hz must be > 0");
+  }
+  if (!std::isfinite(p.bearing_mix_own) || !std::isfinite(p.bearing_mix_other)) {
+    throw std::invalid_argument("CompoundController: bearing mix must be finite");
+  }
+  auto check_dt = [&](double dt, const char* what) {
+    if (dt != p.dt_s) {
+      throw std::invalid_argument(std::string("CompoundController: ") + what +
+                                  " dt_s differs from the controller's");
+    }
+  };
+  check_dt(p.rc.dt_s, "repetitive");
+  check_dt(p.notch.dt_s, "notch");
+  check_dt(p.gcm.dt_s, "stiffness compensation");
+  check_dt(p.calibration.dt_s, "runout calibration");
+  check_dt(p.monitor.dt_s, "divergence monitor");
+  return p;
+}
+
+}  // namespace
+
+CompoundController::CompoundController(const CompoundControllerParams& params)
+    : params_(checked(params)),
+      pid_(params.axes, params.pid, params.dt_s),
+      notches_{AdaptiveNotch(params.notch), AdaptiveNotch(params.notch)},
+      monitors_{NotchDivergenceMonitor(params.monitor), NotchDivergenceMonitor(params.monitor)},
+      rcs_{RepetitiveController(params.rc), RepetitiveController(params.rc),
+           RepetitiveController(params.rc), RepetitiveController(params.rc)},
+      gcms_{StiffnessCompensation(params.gcm), StiffnessCompensation(params.gcm),
+            StiffnessCompensation(params.gcm), StiffnessCompensation(params.gcm)},
+      table_(params.axes, params.runout_orders),
+      estimator_(params.calibration, table_) {
+  if (!pid_.set_bias(params.bias_A)) throw std::invalid_argument("CompoundController: bias_A");
+  rc_delay_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_delay_s / params.dt_s));
+  reset();
+}
+
+// The divergence monitors are not reset here: their trip stays latched after a fallback until
+// compensation is enabled again (or reset()).
+void CompoundController::reset_parts() noexcept {
+  for (AdaptiveNotch& n : notches_) n.reset();
+  for (RepetitiveController& r : rcs_) r.reset();
+  for (StiffnessCompensation& g : gcms_) g.reset();
+  target_A_.fill(0.0);
+}
+
+void CompoundController::reset() noexcept {
+  pid_.reset();
+  reset_parts();
+  for (NotchDivergenceMonitor& m : monitors_) m.reset();
+  estimator_.reset();
+  calibrating_ = false;
+  fell_back_ = false;
+  suspended_ = false;
+  compensating_ = params_.compensating_at_start;
+  starting_ = compensating_;
+  last_command_A_.fill(0.0);
+}
+
+bool CompoundController::enable_compensation() noexcept {
+  if (calibrating_) return false;
+  if (!compensating_) {
+    reset_parts();
+    compensating_ = true;
+    starting_ = true;
+    suspended_ = false;
+  }
+  fell_back_ = false;
+  for (NotchDivergenceMonitor& m : monitors_) m.reset();
+  return true;
+}
+
+void CompoundController::disable_compensation() noexcept {
+  if (compensating_ && !suspended_) pid_.track(last_command_A_);
+  compensating_ = false;
+  suspended_ = false;
+  starting_ = false;
+  reset_parts();
+}
+
+bool CompoundController::start_runout_calibration() noexcept {
+  if (table_.order_count() == 0) return false;
+  disable_compensation();
+  estimator_.reset();
+  calibrating_ = true;
+  return true;
+}
+
+bool CompoundController::finish_runout_calibration() noexcept {
+  if (!calibrating_) return false;
+  table_ = estimator_.revolution_average();
+  table_.set_valid(true);
+  calibrating_ = false;
+  return true;
+}
+
+bool CompoundController::load_runout_table(const RunoutTable& table) noexcept {
+  if (table.axes() != table_.axes() || table.order_count() != table_.order_count()) return false;
+  for (std::size_t i = 0; i < table.order_count(); ++i) {
+    if (table.order(i) != table_.order(i)) return false;
+  }
+  table_ = table;
+  table_.set_valid(true);
+  return true;
+}
+
+bool CompoundController::set_notch_theta(double theta_rad) noexcept {
+  if (!std::isfinite(theta_rad)) return false;
+  bool ok = true;
+  for (AdaptiveNotch& n : notches_) ok = n.set_theta(theta_rad) && ok;
+  params_.notch.theta_rad = theta_rad;
+  return ok;
+}
+
+bool CompoundController::set_forgetting(double forgetting) noexcept {
+  if (!(forgetting >= 0.0 && forgetting < 1.0)) return false;
+  for (RepetitiveController& r : rcs_) (void)r.set_forgetting(forgetting);
+  params_.rc.forgetting = forgetting;
+  return true;
+}
+
+bool CompoundController::diverged() const noexcept {
+  for (std::size_t p = 0; p < planes(); ++p) {
+    if (monitors_[p].tripped()) return true;
+  }
+  return false;
+}
+
+CompensationStatus CompoundController::compensation_status() const noexcept {
+  CompensationStatus s;
+  s.compensating = compensating_;
+  s.suspended = compensating_ && suspended_;
+  s.calibrating = calibrating_;
+  s.runout_valid = table_.valid();
+  s.diverged = diverged();
+  s.fell_back = fell_back_;
+  return s;
+}
+
+void CompoundController::step(const Measurement& measurement, const AxisArray& position_ref_m,
+                              AxisArray& current_ref_A) noexcept {
+  const std::size_t n = params_.axes;
+  const double angle = measurement.angle_rad;
+  const double speed_hz = measurement.speed_hz;
+  const double omega = 2.0 * std::numbers::pi * speed_hz;
+  const CompoundParts& parts = params_.parts;
+
+  // Below the minimum speed the parts are held off (reset); they start again above it.
+  if (compensating_) {
+    const bool slow = !(speed_hz >= params_.min_speed_hz);
+    if (slow && !suspended_) {
+      pid_.track(last_command_A_);
+      reset_parts();
+      suspended_ = true;
+    } else if (!slow && suspended_) {
+      suspended_ = false;
+      starting_ = true;
+    }
+  }
+  const bool active = compensating_ && !suspended_;
+
+  Measurement seen = measurement;  // what the PID is given
+  AxisArray& d = seen.displacement_m;
+  if (calibrating_) {
+    estimator_.step(angle, measurement.displacement_m, d);
+  } else if (active && parts.runout && table_.valid()) {
+    AxisArray r;
+    table_.evaluate(angle, r);
+    for (std::size_t a = 0; a < n; ++a) d[a] -= r[a];
+  }
+
+  AxisArray x_hat{};
+  if (active && parts.anf) {
+    for (std::size_t p = 0; p < planes(); ++p) {
+      const std::size_t ax = 2 * p;
+      const AdaptiveNotchOutput o = notches_[p].step(d[ax], d[ax + 1], omega);
+      d[ax] = o.e1;
+      d[ax + 1] = o.e2;
+      x_hat[ax] = o.x1;
+      x_hat[ax + 1] = o.x2;
+      (void)monitors_[p].update(notches_[p].rotor_frame_estimate());
+    }
+  }
+
+  AxisArray u{};
+  pid_.step(seen, position_ref_m, u);
+
+  if (active && parts.gcm) {
+    for (std::size_t a = 0; a < n; ++a) {
+      // The other plane's axis of the same direction (xA <-> xB); itself with one plane.
+      const std::size_t other = n == 4 ? (a + 2) % 4 : a;
+      const double x_bearing =
+          n == 4 ? params_.bearing_mix_own * x_hat[a] + params_.bearing_mix_other * x_hat[other]
+                 : x_hat[a];
+      target_A_[a] = gcms_[a].step(x_bearing, measurement.current_A[a], omega);
+    }
+  }
+
+  if (active && parts.gcm && params_.gcm_feedforward) {
+    // 1 / G_w(j Omega) = (1 + j Omega / w_a) e^{+j Omega T_d}, on each plane's forward phasor.
+    const double wa = params_.amplifier_bandwidth_rad_s;
+    const std::complex<double> inverse = std::complex<double>(1.0, wa > 0.0 ? omega / wa : 0.0) *
+                                         std::polar(1.0, omega * params_.current_loop_delay_s);
+    for (std::size_t p = 0; p < planes(); ++p) {
+      const std::size_t ax = 2 * p;
+      const std::complex<double> ff =
+          inverse * std::complex<double>(target_A_[ax], target_A_[ax + 1]);
+      u[ax] += ff.real();
+      u[ax + 1] += ff.imag();
+    }
+  }
+
+  if (starting_) {
+    starting_ = false;
+    rc_started_ = false;
+    rc_wait_samples_ = parts.anf ? rc_delay_samples_ : 0;
+  }
+  if (active && parts.rc) {
+    if (!rc_started_ && rc_wait_samples_ > 0) {
+      --rc_wait_samples_;
+    } else {
+      for (std::size_t a = 0; a < n; ++a) {
+        const double error = measurement.current_A[a] - target_A_[a];
+        if (!rc_started_) rcs_[a].start(std::isfinite(error) ? error : 0.0);
+        u[a] += rcs_[a].step(angle, speed_hz, error);
+      }
+      rc_started_ = true;
+    }
+  }
+
+  const double limit = params_.pid.output_limit_A;
+  for (std::size_t a = 0; a < kMaxAxes; ++a) {
+    double v = a < n ? std::clamp(u[a], -limit, limit) : 0.0;
+    if (!std::isfinite(v)) v = pid_.axis(a).output_A() + pid_.bias_A()[a];
+    current_ref_A[a] = v;
+    last_command_A_[a] = v;
+  }
+
+  if (active && params_.fallback_on_divergence && diverged()) {
+    drop_to_pid();
+    fell_back_ = true;
+  }
+}
+
+}  // namespace ambd::control

@@ -1,0 +1,187 @@
+#include "control/repetitive_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "control/polynomial.hpp"
+#include "control/second_order_sections.hpp"
+#include "control/transfer_function.hpp"
+
+namespace ambd::control {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+bool finite_positive(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
+
+std::vector<double> power(const std::vector<double>& p, int n) {
+  std::vector<double> out{1.0};
+  for (int i = 0; i < n; ++i) out = poly::multiply(out, p);
+  return out;
+}
+
+BiquadCoefficients input_filter(const RepetitiveControllerParams& p) {
+  const double w = p.dc_block_rad_s;
+  const DiscreteTf d =
+      tustin(ContinuousTf({1.0, p.g1_zero_rad_s, 0.0}, {1.0, 2.0 * w, w * w}), p.dt_s);
+  BiquadCoefficients c;
+  c.b0 = d.b()[0];
+  c.b1 = d.b().size() > 1 ? d.b()[1] : 0.0;
+  c.b2 = d.b().size() > 2 ? d.b()[2] : 0.0;
+  c.a1 = d.a().size() > 1 ? d.a()[1] : 0.0;
+  c.a2 = d.a().size() > 2 ? d.a()[2] : 0.0;
+  return c;
+}
+
+SosFilter<2> output_filter(const RepetitiveControllerParams& p) {
+  if (p.g2_order == 0 && p.q_order == 0) return SosFilter<2>();
+  const std::vector<double> num = poly::multiply(power({1.0 / p.g2_zero_rad_s, 1.0}, p.g2_order),
+                                                 power({p.q_corner_rad_s}, p.q_order));
+  const std::vector<double> den = poly::multiply(power({1.0 / p.g2_pole_rad_s, 1.0}, p.g2_order),
+                                                 power({1.0, p.q_corner_rad_s}, p.q_order));
+  return make_sos_filter<2>(tustin(ContinuousTf(num, den), p.dt_s));
+}
+
+}  // namespace
+
+std::string_view repetitive_controller_problem(const RepetitiveControllerParams& p) noexcept {
+  if (!finite_positive(p.dt_s)) return "dt_s must be finite and > 0";
+  if (!(std::isfinite(p.gain_A_per_A) && p.gain_A_per_A >= 0.0)) {
+    return "gain_A_per_A must be finite and >= 0";
+  }
+  if (!(p.lead_samples >= 0.0 && p.lead_samples <= 32.0)) return "lead_samples must be in [0, 32]";
+  if (!(p.forgetting >= 0.0 && p.forgetting < 1.0)) {
+    return "forgetting must be in [0, 1) (1 leaves the Nyquist mode of the memory undamped)";
+  }
+  if (p.q_order < 0 || p.q_order > 2) return "q_order must be 0, 1 or 2";
+  if (p.g2_order < 0 || p.g2_order > 2) return "g2_order must be 0, 1 or 2";
+  if (p.q_order > 0 && !finite_positive(p.q_corner_rad_s)) return "q_corner_rad_s must be > 0";
+  if (p.g2_order > 0 && (!finite_positive(p.g2_zero_rad_s) || !finite_positive(p.g2_pole_rad_s))) {
+    return "g2_zero_rad_s and g2_pole_rad_s must be > 0";
+  }
+  if (!(std::isfinite(p.g1_zero_rad_s) && p.g1_zero_rad_s >= 0.0)) {
+    return "g1_zero_rad_s must be finite and >= 0";
+  }
+  if (!finite_positive(p.dc_block_rad_s) || p.dc_block_rad_s * p.dt_s >= std::numbers::pi) {
+    return "dc_block_rad_s must be > 0 and below pi / dt_s";
+  }
+  if (!finite_positive(p.output_limit_A)) return "output_limit_A must be > 0";
+  if (!finite_positive(p.min_speed_hz)) return "min_speed_hz must be > 0";
+  if (!(p.reset_speed_jump_fraction >= 0.0 && p.reset_speed_jump_fraction < 1.0)) {
+    return "reset_speed_jump_fraction must be in [0, 1)";
+  }
+  return {};
+}
+
+RepetitiveController::RepetitiveController(const RepetitiveControllerParams& params)
+    : params_(params) {
+  if (const std::string_view why = repetitive_controller_problem(params); !why.empty()) {
+    throw std::invalid_argument("RepetitiveController: " + std::string(why));
+  }
+  input_ = Biquad(input_filter(params));
+  output_ = output_filter(params);
+  (void)memory_.set_forgetting(params.forgetting);
+}
+
+void RepetitiveController::clear() noexcept {
+  memory_.reset();
+  output_.reset();
+  output_A_ = 0.0;
+}
+
+void RepetitiveController::reset() noexcept {
+  clear();
+  input_.reset();
+  running_ = false;
+  travelled_rad_ = 0.0;
+}
+
+void RepetitiveController::start(double error_A) noexcept {
+  reset();
+  input_.settle(error_A);
+}
+
+bool RepetitiveController::set_gain(double gain_A_per_A) noexcept {
+  if (!(std::isfinite(gain_A_per_A) && gain_A_per_A >= 0.0)) return false;
+  params_.gain_A_per_A = gain_A_per_A;
+  return true;
+}
+
+bool RepetitiveController::set_forgetting(double forgetting) noexcept {
+  if (!(forgetting >= 0.0 && forgetting < 1.0)) return false;
+  params_.forgetting = forgetting;
+  return memory_.set_forgetting(forgetting);
+}
+
+void RepetitiveController::track_revolution(double angle_rad, double speed_hz) noexcept {
+  const double step = std::remainder(angle_rad - last_angle_rad_, kTwoPi);
+  last_angle_rad_ = angle_rad;
+  if (step > 0.0) travelled_rad_ += step;
+  if (travelled_rad_ >= kTwoPi) {
+    travelled_rad_ = std::fmod(travelled_rad_, kTwoPi);
+    revolution_speed_hz_ = speed_hz;
+  }
+  const double fraction = params_.reset_speed_jump_fraction;
+  if (fraction > 0.0 &&
+      std::abs(speed_hz - revolution_speed_hz_) > fraction * revolution_speed_hz_) {
+    clear();
+    ++speed_resets_;
+    revolution_speed_hz_ = speed_hz;
+    travelled_rad_ = 0.0;
+  }
+}
+
+double RepetitiveController::step(double angle_rad, double speed_hz, double error_A) noexcept {
+  if (!std::isfinite(angle_rad) || !std::isfinite(speed_hz) || !std::isfinite(error_A)) {
+    ++rejected_;
+    return output_A_;
+  }
+  const double e = input_.step(error_A);
+  if (!(speed_hz >= params_.min_speed_hz)) {
+    if (running_) {
+      clear();
+      ++speed_resets_;
+      running_ = false;
+    }
+    return output_A_;
+  }
+  if (!running_) {
+    running_ = true;
+    revolution_speed_hz_ = speed_hz;
+    travelled_rad_ = 0.0;
+    last_angle_rad_ = angle_rad;
+  } else {
+    track_revolution(angle_rad, speed_hz);
+  }
+  (void)memory_.accumulate(angle_rad, e);
+  const double lead_rad = params_.lead_samples * params_.dt_s * kTwoPi * speed_hz;
+  const double y = output_.step(memory_.previous(lead_rad));
+  const double u =
+      std::clamp(params_.gain_A_per_A * y, -params_.output_limit_A, params_.output_limit_A);
+  if (!std::isfinite(u)) {  // only an overflowing memory gets here: start again
+    ++rejected_;
+    clear();
+    return output_A_;
+  }
+  output_A_ = u;
+  return u;
+}
+
+std::complex<double> RepetitiveController::compensator_response(double omega_rad_s) const noexcept {
+  const std::complex<double> z = std::polar(1.0, omega_rad_s * params_.dt_s);
+  const std::complex<double> lead =
+      std::polar(1.0, omega_rad_s * params_.lead_samples * params_.dt_s);
+  return params_.gain_A_per_A * input_.evaluate(z) * output_.evaluate(z) * lead;
+}
+
+double RepetitiveController::contraction(double omega_rad_s,
+                                         std::complex<double> s0) const noexcept {
+  return std::abs(params_.forgetting + compensator_response(omega_rad_s) * s0);
+}
+
+}  // namespace ambd::control
