@@ -20,11 +20,24 @@ Reason reason_of(CommandType type) noexcept {
   return Reason::kNone;
 }
 
+std::string_view to_string(CommandType type) noexcept {
+  return to_string(reason_of(type));
+}
+
+std::optional<CommandType> parse_command_type(std::string_view name) noexcept {
+  for (CommandType t :
+       {CommandType::kLevitate, CommandType::kLand, CommandType::kEnableCompensation,
+        CommandType::kDisableCompensation, CommandType::kSetSpeed, CommandType::kReset}) {
+    if (to_string(t) == name) return t;
+  }
+  return std::nullopt;
+}
+
 std::string to_string(const CommandReply& reply) {
   std::string s = "command ";
   s += std::to_string(reply.id);
   s += ' ';
-  s += to_string(reason_of(reply.type));
+  s += to_string(reply.type);
   if (reply.accepted) {
     s += ": accepted";
   } else {

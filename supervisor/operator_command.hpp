@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "supervisor/reason.hpp"
 #include "supervisor/state.hpp"
@@ -46,6 +47,10 @@ struct OperatorCommand {
 
 /// The reason (event column of the transition table) a command stands for.
 [[nodiscard]] Reason reason_of(CommandType type) noexcept;
+/// "levitate", "land", "enable_compensation", "disable_compensation", "set_speed", "reset".
+[[nodiscard]] std::string_view to_string(CommandType type) noexcept;
+/// The command of that name (as to_string spells it), for the web API; nothing if unknown.
+[[nodiscard]] std::optional<CommandType> parse_command_type(std::string_view name) noexcept;
 
 /// The answer to one command: accepted, or refused with the reason.
 struct CommandReply {

@@ -170,6 +170,16 @@ TEST(SupervisorEventText, SaysWhatHappenedInOneLine) {
             "command 3 reset: refused (wrong_state)");
 }
 
+TEST(SupervisorOperatorCommand, NamesRoundTrip) {
+  for (CommandType t :
+       {CommandType::kLevitate, CommandType::kLand, CommandType::kEnableCompensation,
+        CommandType::kDisableCompensation, CommandType::kSetSpeed, CommandType::kReset}) {
+    ASSERT_EQ(parse_command_type(to_string(t)), t);
+  }
+  EXPECT_EQ(to_string(CommandType::kEnableCompensation), "enable_compensation");
+  EXPECT_FALSE(parse_command_type("fly").has_value());
+}
+
 TEST(SupervisorEventList, DropsAndCountsBeyondItsCapacity) {
   EventList l;
   for (std::size_t i = 0; i < EventList::kCapacity + 3; ++i) l.push(Event{});

@@ -163,5 +163,25 @@ TEST(SupervisorLevitation, ASecondLevitateOrLandIsRefused) {
   EXPECT_EQ(b.sup.state(), State::kLanding);
 }
 
+// The clock is injected: a non-finite or earlier time is held, so no dwell or ramp moves.
+TEST(SupervisorLevitation, ANonFiniteOrBackwardClockIsHeld) {
+  Supervisor sup(test_config());
+  SupervisorInputs in;
+  in.measurement.displacement_m = {0.0, -kClearance_m, 0.0, 0.0};
+  in.command = OperatorCommand::levitate();
+  Decision d = sup.update(1.0, in);
+  in.command.reset();
+  ASSERT_EQ(d.state, State::kLevitating);
+  d = sup.update(1.1, in);
+  EXPECT_DOUBLE_EQ(d.position_ref_m[1], -kClearance_m * (1.0 - 0.1 / sup.config().levitation.ramp_s));
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(), 0.5, 1.05}) {
+    d = sup.update(bad, in);
+    EXPECT_EQ(d.t_s, 1.1) << bad;
+    EXPECT_DOUBLE_EQ(d.position_ref_m[1], -kClearance_m * (1.0 - 0.1 / sup.config().levitation.ramp_s)) << bad;
+  }
+  d = sup.update(1.2, in);
+  EXPECT_DOUBLE_EQ(d.position_ref_m[1], -kClearance_m * (1.0 - 0.2 / sup.config().levitation.ramp_s));
+}
+
 }  // namespace
 }  // namespace ambd::supervisor::test
