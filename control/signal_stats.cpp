@@ -23,4 +23,23 @@ double rms(std::span<const double> signal) noexcept {
   return std::sqrt(sum_sq / static_cast<double>(signal.size()));
 }
 
+double mean(std::span<const double> signal) noexcept {
+  if (signal.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double sum = 0.0;
+  for (const double x : signal) sum += x;
+  return sum / static_cast<double>(signal.size());
+}
+
+SignalRange range(std::span<const double> signal) noexcept {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (signal.empty()) return {kNaN, kNaN};
+  SignalRange r{signal.front(), signal.front()};
+  for (const double x : signal) {
+    if (std::isnan(x)) return {kNaN, kNaN};
+    r.min = std::fmin(r.min, x);
+    r.max = std::fmax(r.max, x);
+  }
+  return r;
+}
+
 }  // namespace ambd::control

@@ -1,5 +1,5 @@
 #pragma once
-// Per-signal summary figures for reports: peak and rms of a recorded window.
+// Per-signal summary figures for reports: peak, rms, mean and extremes of a recorded window.
 #include <span>
 
 namespace ambd::control {
@@ -12,5 +12,16 @@ namespace ambd::control {
 /// a DC offset counts (a 1 V offset plus a 1 V-peak sine gives sqrt(1.5) V). Subtract the
 /// mean first for the AC rms. NaN if the record is empty. No allocation, noexcept.
 [[nodiscard]] double rms(std::span<const double> signal) noexcept;
+
+/// Arithmetic mean. NaN if the record is empty. No allocation, noexcept.
+[[nodiscard]] double mean(std::span<const double> signal) noexcept;
+
+/// Smallest and largest sample (signed). Both NaN if the record is empty or holds a NaN.
+/// No allocation, noexcept.
+struct SignalRange {
+  double min;
+  double max;
+};
+[[nodiscard]] SignalRange range(std::span<const double> signal) noexcept;
 
 }  // namespace ambd::control

@@ -181,48 +181,10 @@ std::unique_ptr<plant::Plant> make_model_a(ObjectReader& plant_section, ObjectRe
 // out of its key set.
 std::unique_ptr<plant::Plant> make_model_b(ObjectReader& plant_section, ObjectReader* disturbances,
                                            std::uint64_t seed, double control_period_s) {
-  static constexpr std::array<ParamSpec, 15> kModelBSpecs{{
-      {"N", "1", kPositive},
-      {"H_c", "A/m", kPositive},
-      {"h_pm", "m", kPositive},
-      {"X0", "m", kPositive},
-      {"mu0", "H/m", kPositive},
-      {"mu_r", "1", kPositive},
-      {"A", "m^2", kPositive},
-      {"A_pm", "m^2", kPositive},
-      {"R", "ohm", kPositive},
-      {"L", "H", kPositive},
-      {"AMP_KP", "V/V", kPositive},
-      {"i_co", "V/A", kNonNegative},
-      {"k_pr", "N/m", kAnyFinite},
-      {"magnetic_centre_x", "m", kAnyFinite},
-      {"magnetic_centre_y", "m", kAnyFinite},
-  }};
-  std::vector<ParamSpec> specs;
-  for (const ParamSpec& spec : kCommonSpecs) {
-    if (spec.key != "amplifier_bandwidth") specs.push_back(spec);
-  }
-  specs.insert(specs.end(), kModelBSpecs.begin(), kModelBSpecs.end());
-  const PlantParamSet s = read_params(plant_section, disturbances, 'B', specs, false);
+  const PlantParamSet s =
+      read_params(plant_section, disturbances, 'B', model_b_param_specs(), false);
   plant::ModelBParams p;
-  plant::HybridBearingParams& b = p.bearing;
-  b.turns = s.at("N");
-  b.coercivity_A_per_m = s.at("H_c");
-  b.magnet_length_m = s.at("h_pm");
-  b.air_gap_m = s.at("X0");
-  b.mu0_H_per_m = s.at("mu0");
-  b.magnet_relative_permeability = s.at("mu_r");
-  b.pole_area_m2 = s.at("A");
-  b.magnet_area_m2 = s.at("A_pm");
-  b.coil_resistance_ohm = s.at("R");
-  b.coil_inductance_H = s.at("L");
-  b.amp_kp_V_per_V = s.at("AMP_KP");
-  b.amp_current_feedback_V_per_A = s.at("i_co");
-  b.rotor_mass_kg = s.at("m");
-  b.passive_stiffness_N_per_m = s.at("k_pr");
-  b.magnetic_centre_x_m = s.at("magnetic_centre_x");
-  b.magnetic_centre_y_m = s.at("magnetic_centre_y");
-  b.gravity_m_s2 = s.at("g");
+  p.bearing = hybrid_bearing_params(s);
   p.current_limit_A = s.at("current_limit");
   p.touchdown = touchdown_of(s);
   p.unbalance_eccentricity_m = s.at("eccentricity");
@@ -287,6 +249,54 @@ std::unique_ptr<plant::Plant> make_model_c(ObjectReader& plant_section, ObjectRe
 }
 
 }  // namespace
+
+std::vector<ParamSpec> model_b_param_specs() {
+  static constexpr std::array<ParamSpec, 15> kModelBSpecs{{
+      {"N", "1", kPositive},
+      {"H_c", "A/m", kPositive},
+      {"h_pm", "m", kPositive},
+      {"X0", "m", kPositive},
+      {"mu0", "H/m", kPositive},
+      {"mu_r", "1", kPositive},
+      {"A", "m^2", kPositive},
+      {"A_pm", "m^2", kPositive},
+      {"R", "ohm", kPositive},
+      {"L", "H", kPositive},
+      {"AMP_KP", "V/V", kPositive},
+      {"i_co", "V/A", kNonNegative},
+      {"k_pr", "N/m", kAnyFinite},
+      {"magnetic_centre_x", "m", kAnyFinite},
+      {"magnetic_centre_y", "m", kAnyFinite},
+  }};
+  std::vector<ParamSpec> specs;
+  for (const ParamSpec& spec : kCommonSpecs) {
+    if (spec.key != "amplifier_bandwidth") specs.push_back(spec);
+  }
+  specs.insert(specs.end(), kModelBSpecs.begin(), kModelBSpecs.end());
+  return specs;
+}
+
+plant::HybridBearingParams hybrid_bearing_params(const PlantParamSet& s) {
+  plant::HybridBearingParams b;
+  b.turns = s.at("N");
+  b.coercivity_A_per_m = s.at("H_c");
+  b.magnet_length_m = s.at("h_pm");
+  b.air_gap_m = s.at("X0");
+  b.mu0_H_per_m = s.at("mu0");
+  b.magnet_relative_permeability = s.at("mu_r");
+  b.pole_area_m2 = s.at("A");
+  b.magnet_area_m2 = s.at("A_pm");
+  b.coil_resistance_ohm = s.at("R");
+  b.coil_inductance_H = s.at("L");
+  b.amp_kp_V_per_V = s.at("AMP_KP");
+  b.amp_current_feedback_V_per_A = s.at("i_co");
+  b.rotor_mass_kg = s.at("m");
+  b.passive_stiffness_N_per_m = s.at("k_pr");
+  b.magnetic_centre_x_m = s.at("magnetic_centre_x");
+  b.magnetic_centre_y_m = s.at("magnetic_centre_y");
+  b.gravity_m_s2 = s.at("g");
+  return b;
+}
 
 const char* default_params_file(char model) noexcept {
   switch (model) {

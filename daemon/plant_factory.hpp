@@ -5,9 +5,13 @@
 #include <cstdint>
 #include <memory>
 
+#include <vector>
+
+#include "control/plant/hybrid_bearing.hpp"
 #include "control/plant/linear_model.hpp"
 #include "control/plant/plant.hpp"
 #include "daemon/json_reader.hpp"
+#include "daemon/plant_params.hpp"
 
 namespace ambd::daemon {
 
@@ -29,6 +33,14 @@ namespace ambd::daemon {
 [[nodiscard]] std::unique_ptr<plant::Plant> make_plant(config::ObjectReader& plant_section,
                                                        config::ObjectReader* disturbances_section,
                                                        std::uint64_t seed, double control_period_s);
+
+/// Model B's parameter keys with their units and ranges (the whole key set of its file,
+/// config/plants/paper_b.json), for load_plant_params() and apply_overrides().
+[[nodiscard]] std::vector<ParamSpec> model_b_param_specs();
+
+/// The bearing of eqs (3)-(7) with its rotor (mass, gravity, magnetic centre) from a model B
+/// parameter set.
+[[nodiscard]] plant::HybridBearingParams hybrid_bearing_params(const PlantParamSet& set);
 
 /// The parameter file a model uses when the plant section names none.
 [[nodiscard]] const char* default_params_file(char model) noexcept;

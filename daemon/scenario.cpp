@@ -47,6 +47,18 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
   return c;
 }
 
+// The signals a report records (simulator.cpp): sensed displacement and current reference per
+// axis, then the plant's own.
+bool has_signal(const plant::Plant& plant, const std::string& name) {
+  for (const auto& a : plant.axis_names()) {
+    if (name == a || name == "i_ref_" + a) return true;
+  }
+  for (const auto& n : plant.signal_names()) {
+    if (name == n) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 double Scenario::speed_hz_at(double t_s) const noexcept {
@@ -136,6 +148,17 @@ Scenario load_scenario(const std::string& path) {
       for (std::size_t k = 0; k < h.size(); ++k) {
         rw.harmonics.push_back(static_cast<int>(h.integer(k, 1, 50)));
       }
+    }
+    if (auto sr = w.optional_object("step_response")) {
+      StepResponseSpec spec;
+      spec.signal = sr->string("signal");
+      if (!has_signal(*s.plant, spec.signal)) {
+        sr->fail("signal", "\"" + spec.signal + "\" is not a signal of this plant");
+      }
+      spec.target = sr->number("target");
+      spec.band = sr->number("band", spec.band, config::Range{1e-6, 1.0});
+      sr->finish();
+      rw.step_response = spec;
     }
     w.finish();
     for (const auto& other : s.windows) {

@@ -3,6 +3,7 @@
 // docs/scenario.md; every key is checked and unknown keys are errors.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,12 +37,20 @@ struct TimedCommand {
   double frequency_hz = 0.0;
 };
 
+/// Step-response figures of one signal over a window that starts at the step.
+struct StepResponseSpec {
+  std::string signal;
+  double target = 0.0;  ///< the commanded value, in the signal's unit
+  double band = 0.02;   ///< settling band, fraction of the settled change
+};
+
 /// A report window: statistics and harmonics of every signal between from_s and to_s.
 struct ReportWindow {
   std::string name;
   double from_s = 0.0;
   double to_s = 0.0;
   std::vector<int> harmonics;
+  std::optional<StepResponseSpec> step_response;
 };
 
 struct Scenario {

@@ -225,6 +225,15 @@ SimulationResult run_scenario(Scenario& s) {
       const std::string& name = res.signal_names[i];
       out.peak[name] = control::peak_abs(x);
       out.rms[name] = control::rms(x);
+      out.mean[name] = control::mean(x);
+      const control::SignalRange extremes = control::range(x);
+      out.min[name] = extremes.min;
+      out.max[name] = extremes.max;
+      if (w.step_response && w.step_response->signal == name) {
+        out.step_spec = w.step_response;
+        out.step =
+            control::step_response_figures(x, Ts, w.step_response->target, w.step_response->band);
+      }
       if (!w.harmonics.empty()) {
         const control::HarmonicAmplitudes h =
             control::harmonics(x, s.control_rate_hz, out.rotor_hz, w.harmonics);
@@ -267,11 +276,29 @@ nlohmann::json to_json(const SimulationResult& r) {
       h[sig] = o;
     }
     jw["harmonics_db"] = h;
-    json peak = json::object(), rms = json::object();
-    for (const auto& [sig, v] : w.peak) peak[sig] = finite_or_null(v);
-    for (const auto& [sig, v] : w.rms) rms[sig] = finite_or_null(v);
-    jw["peak"] = peak;
-    jw["rms"] = rms;
+    auto per_signal = [&](const std::map<std::string, double>& values) {
+      json o = json::object();
+      for (const auto& [sig, v] : values) o[sig] = finite_or_null(v);
+      return o;
+    };
+    jw["peak"] = per_signal(w.peak);
+    jw["rms"] = per_signal(w.rms);
+    jw["mean"] = per_signal(w.mean);
+    jw["min"] = per_signal(w.min);
+    jw["max"] = per_signal(w.max);
+    if (w.step_spec) {
+      const control::StepResponseFigures& f = w.step;
+      jw["step_response"] = {{"signal", w.step_spec->signal},
+                             {"target", w.step_spec->target},
+                             {"band", w.step_spec->band},
+                             {"initial", finite_or_null(f.initial)},
+                             {"final", finite_or_null(f.final)},
+                             {"peak", finite_or_null(f.peak)},
+                             {"overshoot", finite_or_null(f.overshoot)},
+                             {"rise_time_s", finite_or_null(f.rise_time_s)},
+                             {"settling_time_s", finite_or_null(f.settling_time_s)},
+                             {"steady_state_error", finite_or_null(f.steady_state_error)}};
+    }
     windows[w.name] = jw;
   }
   j["windows"] = windows;

@@ -2,11 +2,13 @@
 // Runs a scenario: plant + controller at the control rate, faster than real time and
 // deterministically, and gathers what the report needs.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "control/step_response.hpp"
 #include "daemon/scenario.hpp"
 
 namespace ambd::sim {
@@ -21,6 +23,12 @@ struct WindowResult {
   std::map<std::string, std::map<int, double>> harmonics_db;
   std::map<std::string, double> peak;  ///< max |value|
   std::map<std::string, double> rms;   ///< root mean square (mean not removed)
+  std::map<std::string, double> mean;
+  std::map<std::string, double> min;
+  std::map<std::string, double> max;
+  /// When the window asks for it (ReportWindow::step_response).
+  std::optional<StepResponseSpec> step_spec;
+  control::StepResponseFigures step;
 };
 
 struct Event {
