@@ -12,6 +12,7 @@ option(AMBD_BUILD_TESTS "Build unit, integration tests and benchmarks" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
+find_package(Threads REQUIRED)
 
 # One warning set for every target of ours.
 add_library(ambd_warnings INTERFACE)
@@ -42,6 +43,7 @@ file(GLOB AMBD_DAEMON_SOURCES CONFIGURE_DEPENDS daemon/*.cpp)
 list(FILTER AMBD_DAEMON_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(ambd_daemon STATIC ${AMBD_DAEMON_SOURCES})
 target_link_libraries(ambd_daemon PUBLIC ambd_control ambd_supervisor nlohmann_json::nlohmann_json
+                                  Threads::Threads
                                   PRIVATE ambd_warnings)
 target_compile_definitions(ambd_daemon PUBLIC
                            AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -2,12 +2,16 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "daemon/daemon_config.hpp"
+#include "daemon/daemon_run.hpp"
 #include "daemon/json_reader.hpp"
 #include "daemon/loop_design.hpp"
+#include "daemon/plant_params.hpp"
 #include "daemon/scenario.hpp"
 #include "daemon/simulator.hpp"
 
@@ -45,6 +49,14 @@ int analyze(const std::string& scenario_path, double speed_hz) {
   return 0;
 }
 
+int check_config(const std::string& path) {
+  const std::string resolved = ambd::daemon::resolve_repo_path(path);
+  const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(resolved);
+  std::cerr << "<6>ambd: " << resolved << ": ok (" << c.plant->axes() << " axes, " << c.loop.rate_hz
+            << " Hz)\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -67,6 +79,23 @@ int main(int argc, char** argv) {
   analyze_cmd->add_option("scenario", scenario_path, "scenario file")->required();
   analyze_cmd->add_option("--speed-hz", analyze_speed_hz, "rotor speed of the linearisation");
 
+  ambd::daemon::RunOptions run_options;
+  double run_duration_s = 0.0;
+  CLI::App* run_cmd =
+      app.add_subcommand("run", "Run the daemon: the real-time loop on the rig (docs/daemon.md)");
+  run_cmd->add_option(
+      "--config", run_options.config_path,
+      std::string("daemon config (default ") + ambd::daemon::kDefaultConfigFile + ")");
+  run_cmd->add_flag("--levitate", run_options.levitate, "send levitate at start");
+  CLI::Option* duration_opt =
+      run_cmd->add_option("--duration-s", run_duration_s, "land and exit after this many seconds")
+          ->check(CLI::PositiveNumber);
+
+  std::string check_path;
+  CLI::App* check_cmd =
+      app.add_subcommand("check-config", "Validate a daemon config; exit 2 with file:line:key");
+  check_cmd->add_option("file", check_path, "daemon config (JSON)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,8 +106,16 @@ int main(int argc, char** argv) {
   try {
     if (*sim) return simulate(scenario_path, out_path, quiet);
     if (*analyze_cmd) return analyze(scenario_path, analyze_speed_hz);
+    if (*check_cmd) return check_config(check_path);
+    if (*run_cmd) {
+      if (*duration_opt) run_options.duration_s = run_duration_s;
+      return ambd::daemon::run_daemon(run_options);
+    }
   } catch (const ambd::config::ConfigError& e) {
-    std::cerr << "ambd: " << e.what() << "\n";
+    std::cerr << "<3>ambd: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "<3>ambd: " << e.what() << "\n";
     return kExitBadInput;
   }
   return kExitBadInput;

@@ -1,0 +1,128 @@
+#include "daemon/daemon_config.hpp"
+
+#include <stdexcept>
+
+#include "daemon/controller_factory.hpp"
+#include "daemon/json_reader.hpp"
+#include "daemon/plant_factory.hpp"
+#include "daemon/plant_params.hpp"
+#include "daemon/supervisor_config.hpp"
+#include "supervisor/supervisor.hpp"
+
+namespace ambd::daemon {
+namespace {
+
+using config::ObjectReader;
+
+// The plant parameter the daemon needs beyond the plant itself (the touchdown clearance for
+// the supervisor's zones, the amplifier limit for the limiter): the params file's value, or the
+// plant section's override of it. make_plant() has already validated both.
+double plant_param(const nlohmann::json& plant_section, const std::string& key) {
+  if (plant_section.contains("overrides") && plant_section["overrides"].contains(key)) {
+    return plant_section["overrides"][key].get<double>();
+  }
+  const std::string model = plant_section.at("model").get<std::string>();
+  const std::string path = resolve_repo_path(plant_section.contains("params")
+                                                 ? plant_section["params"].get<std::string>()
+                                                 : std::string(default_params_file(model.at(0))));
+  const config::JsonSource src = config::load_json_file(path);
+  return src.root.at("params").at(key).at("value").get<double>();
+}
+
+std::unique_ptr<control::Controller> read_controller(ObjectReader& root, std::size_t axes,
+                                                     double period_s) {
+  const nlohmann::json& value = root.raw("controller");
+  if (value.is_string()) {
+    const config::JsonSource src =
+        config::load_json_file(resolve_repo_path(value.get<std::string>()));
+    ObjectReader c(src, src.root, "");
+    auto controller = config::make_controller(c, axes, period_s);
+    c.finish();
+    return controller;
+  }
+  if (!value.is_object()) root.fail("controller", "must be an object or the path of a file");
+  ObjectReader c(root.source(), value, "/controller");
+  auto controller = config::make_controller(c, axes, period_s);
+  c.finish();
+  return controller;
+}
+
+supervisor::SupervisorConfig read_supervisor(ObjectReader& root, std::size_t axes,
+                                             double clearance_m) {
+  if (!root.has("supervisor")) {
+    supervisor::SupervisorConfig c;
+    c.axes = axes;
+    c.min_clearance_m = clearance_m;
+    return c;
+  }
+  const nlohmann::json& value = root.raw("supervisor");
+  if (value.is_string()) {
+    // A file like config/supervisor/supervisor.json: {"description", "supervisor": {...}}.
+    const config::JsonSource src =
+        config::load_json_file(resolve_repo_path(value.get<std::string>()));
+    ObjectReader file(src, src.root, "");
+    (void)file.string("description", "");
+    ObjectReader section = file.object("supervisor");
+    auto c = config::read_supervisor_config(section, axes, clearance_m);
+    file.finish();
+    return c;
+  }
+  if (!value.is_object()) root.fail("supervisor", "must be an object or the path of a file");
+  ObjectReader section(root.source(), value, "/supervisor");
+  return config::read_supervisor_config(section, axes, clearance_m);
+}
+
+}  // namespace
+
+DaemonConfig load_daemon_config(const std::string& path) {
+  DaemonConfig c;
+  c.file = path;
+  const config::JsonSource src = config::load_json_file(path);
+  ObjectReader root(src, src.root, "");
+  (void)root.string("description", "");
+  (void)root.choice("rig", {"sim"}, "sim");
+  c.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, 1L << 62));
+
+  // rt first: the period is needed to build the plant and the controller.
+  if (auto rt = root.optional_object("rt")) {
+    c.loop.rate_hz = rt->number("rate_hz", c.loop.rate_hz, {100.0, 100000.0});
+    c.loop.rt.priority = static_cast<int>(rt->integer("priority", c.loop.rt.priority, 1, 99));
+    c.loop.rt.cpu = static_cast<int>(rt->integer("cpu", c.loop.rt.cpu, -1, 1023));
+    rt->finish();
+  }
+  const double period_s = 1.0 / c.loop.rate_hz;
+
+  ObjectReader plant_section = root.object("plant");
+  c.plant = make_plant(plant_section, nullptr, c.seed, period_s);
+  const nlohmann::json& plant_json = plant_section.value();
+  const double clearance_m = plant_param(plant_json, "clearance");
+  const double amplifier_limit_A = plant_param(plant_json, "current_limit");
+
+  c.controller = read_controller(root, c.plant->axes(), period_s);
+  c.supervisor = read_supervisor(root, c.plant->axes(), clearance_m);
+  try {
+    const supervisor::Supervisor check(c.supervisor);
+  } catch (const std::invalid_argument& e) {
+    root.fail("supervisor", e.what());
+  }
+
+  c.loop.limiter.current_limit_A = amplifier_limit_A;
+  if (auto lim = root.optional_object("limiter")) {
+    c.loop.limiter.current_limit_A =
+        lim->number("current_limit_A", amplifier_limit_A, config::kPositive);
+    c.loop.limiter.slew_A_per_s =
+        lim->number("slew_A_per_s", c.loop.limiter.slew_A_per_s, config::kPositive);
+    lim->finish();
+  }
+  c.loop.sanity.max_displacement_m = 4.0 * clearance_m;
+  if (auto san = root.optional_object("sanity")) {
+    c.loop.sanity.max_displacement_m =
+        san->number("max_displacement_m", c.loop.sanity.max_displacement_m, config::kPositive);
+    san->finish();
+  }
+  if (root.has("duration_s")) c.duration_s = root.number("duration_s", config::kPositive);
+  root.finish();
+  return c;
+}
+
+}  // namespace ambd::daemon

@@ -1,0 +1,35 @@
+#pragma once
+// The daemon's config file (`ambd run --config FILE`, `ambd check-config FILE`; keys in
+// docs/daemon.md). Loading it builds and validates everything the daemon will run -- plant,
+// controller, supervisor config, loop config -- so a config that loads is one the daemon can
+// start with, and nothing is energised before it has loaded.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "control/controller.hpp"
+#include "control/plant/plant.hpp"
+#include "daemon/rt_loop.hpp"
+#include "supervisor/config.hpp"
+
+namespace ambd::daemon {
+
+/// The default config path (relative to the repository root or the working directory).
+inline constexpr const char* kDefaultConfigFile = "config/ambd.json";
+
+struct DaemonConfig {
+  std::string file;
+  std::uint64_t seed = 1;
+  LoopConfig loop{};
+  std::unique_ptr<plant::Plant> plant;
+  std::unique_ptr<control::Controller> controller;
+  supervisor::SupervisorConfig supervisor{};
+  std::optional<double> duration_s;  ///< stop (land, then exit) after this long
+};
+
+/// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on
+/// anything wrong, unknown keys included.
+[[nodiscard]] DaemonConfig load_daemon_config(const std::string& path);
+
+}  // namespace ambd::daemon

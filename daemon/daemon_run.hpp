@@ -1,0 +1,23 @@
+#pragma once
+// `ambd run`: loads the config, starts the RT loop thread on the sim rig, and from the main
+// thread logs the loop's events, watches the duration limit and the signals, and shuts down
+// in order: land, wait for idle (bounded), open the coils, exit. See docs/daemon.md.
+#include <optional>
+#include <string>
+
+namespace ambd::daemon {
+
+struct RunOptions {
+  std::string config_path;           ///< default kDefaultConfigFile
+  bool levitate = false;             ///< send levitate as the first operator command
+  std::optional<double> duration_s;  ///< overrides the config's duration_s
+  /// After SIGTERM/SIGINT (or the duration): how long to wait for the landing to reach idle.
+  double land_timeout_s = 2.0;
+};
+
+/// Exit codes: 0 landed (or never levitated) and stopped in order; 1 forced stop (second
+/// signal, landing not idle within the bound, the loop faulted); the caller maps ConfigError
+/// to 2.
+int run_daemon(const RunOptions& options);
+
+}  // namespace ambd::daemon

@@ -1,0 +1,298 @@
+#include "daemon/rt_loop.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace ambd::daemon {
+namespace {
+
+using supervisor::ControllerMode;
+
+constexpr long kNsPerS = 1'000'000'000L;
+// The status snapshot is rebuilt every this many seconds of loop time.
+constexpr double kStatusEvery_s = 0.01;
+
+double seconds_of(const timespec& t) noexcept {
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+timespec now_monotonic() noexcept {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t;
+}
+
+void add_ns(timespec& t, long ns) noexcept {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= kNsPerS) {
+    t.tv_nsec -= kNsPerS;
+    ++t.tv_sec;
+  }
+}
+
+bool finite_all(const control::AxisArray& v, std::size_t n) noexcept {
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!std::isfinite(v[a])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor& supervisor,
+               const LoopConfig& config, LoopChannels channels)
+    : rig_(rig),
+      controller_(controller),
+      compensation_(dynamic_cast<control::CompensationControl*>(&controller)),
+      supervisor_(supervisor),
+      config_(config),
+      channels_(channels),
+      period_s_(1.0 / config.rate_hz),
+      axes_(rig.axes()) {
+  if (!(config.rate_hz > 0.0) || !std::isfinite(config.rate_hz)) {
+    throw std::invalid_argument("rt loop: rate_hz must be positive");
+  }
+  if (!(config.limiter.current_limit_A > 0.0) || !(config.limiter.slew_A_per_s > 0.0)) {
+    throw std::invalid_argument("rt loop: the current and slew limits must be positive");
+  }
+  if (controller.axes() != axes_ || supervisor.config().axes != axes_ ||
+      axes_ > control::kMaxAxes) {
+    throw std::invalid_argument("rt loop: the rig, controller and supervisor axes disagree");
+  }
+}
+
+bool RtLoop::sample_is_bad(const RigSample& s) const noexcept {
+  if (s.flagged_stale) return true;
+  if (have_seq_ && s.seq == last_seq_) return true;  // repeated: the rig did not refresh
+  for (std::size_t a = 0; a < axes_; ++a) {
+    const double x = s.measurement.displacement_m[a];
+    if (!std::isfinite(x) || std::abs(x) > config_.sanity.max_displacement_m) return true;
+    if (!std::isfinite(s.measurement.current_A[a])) return true;
+  }
+  return false;
+}
+
+void RtLoop::run_controller(const control::Measurement& m) noexcept {
+  const supervisor::Decision& d = decision_;
+  if (d.reset_controller) controller_.reset();
+  if (compensation_ != nullptr) {
+    // The supervisor owns the mode; the compound controller follows it.
+    if (d.restart_compensation) (void)compensation_->enable_compensation();
+    if (d.mode != ControllerMode::kCompensating &&
+        previous_mode_ == ControllerMode::kCompensating) {
+      compensation_->disable_compensation();
+    }
+    if (d.mode == ControllerMode::kCompensating && d.theta_scheduled) {
+      (void)compensation_->set_notch_theta(d.theta_rad);
+    }
+  }
+  previous_mode_ = d.mode;
+  switch (d.mode) {
+    case ControllerMode::kOff:
+      raw_ref_A_ = {};
+      return;
+    case ControllerMode::kPid:
+    case ControllerMode::kCompensating:
+      controller_.step(m, d.position_ref_m, raw_ref_A_);
+      return;
+  }
+}
+
+void RtLoop::limit(std::array<bool, control::kMaxAxes>& saturated) noexcept {
+  const double limit_A = config_.limiter.current_limit_A;
+  const double step_A = config_.limiter.slew_A_per_s * period_s_;
+  control::AxisArray out{};
+  saturated = {};
+  if (decision_.coils_on) {
+    for (std::size_t a = 0; a < axes_; ++a) {
+      double i = raw_ref_A_[a];
+      if (!std::isfinite(i)) i = 0.0;  // counted by the caller
+      if (i > limit_A || i < -limit_A) {
+        saturated[a] = true;
+        i = std::clamp(i, -limit_A, limit_A);
+      }
+      const double previous = command_.coils_on ? command_.current_ref_A[a] : 0.0;
+      out[a] = std::clamp(i, previous - step_A, previous + step_A);
+    }
+  }
+  command_.current_ref_A = out;
+  command_.coils_on = decision_.coils_on;
+  command_.speed_setpoint_hz =
+      std::isfinite(decision_.speed_setpoint_hz) ? decision_.speed_setpoint_hz : 0.0;
+}
+
+void RtLoop::notice(LoopNotice what, double now_s, double value) noexcept {
+  LoopEvent e;
+  e.kind = LoopEvent::Kind::kNotice;
+  e.notice = what;
+  e.t_s = now_s;
+  e.value = value;
+  (void)channels_.events.try_push(e);
+}
+
+void RtLoop::push_events(double now_s) noexcept {
+  for (const supervisor::Event& ev : decision_.events) {
+    LoopEvent e;
+    e.kind = LoopEvent::Kind::kSupervisor;
+    e.event = ev;
+    e.t_s = now_s;
+    (void)channels_.events.try_push(e);
+  }
+  if (decision_.reply) {
+    LoopEvent e;
+    e.kind = LoopEvent::Kind::kReply;
+    e.reply = *decision_.reply;
+    e.t_s = now_s;
+    (void)channels_.events.try_push(e);
+  }
+}
+
+void RtLoop::period(double now_s) noexcept {
+  // 1. The rig's sample, and whether it can be trusted.
+  const RigStatus read_status = rig_.read(sample_);
+  bool bad = read_status != RigStatus::kOk || sample_is_bad(sample_);
+  if (read_status != RigStatus::kOk) {
+    ++status_.rig_errors;
+    notice(LoopNotice::kRigReadFailed, now_s, static_cast<double>(read_status));
+  }
+  if (bad) ++status_.bad_samples;
+  have_seq_ = true;
+  last_seq_ = sample_.seq;
+
+  // 2. The supervisor, with at most one operator command.
+  supervisor::SupervisorInputs in;
+  in.measurement = sample_.measurement;
+  in.speed_valid =
+      std::isfinite(sample_.measurement.speed_hz) && sample_.measurement.speed_hz >= 0.0;
+  in.sample_stale = bad;
+  in.harmonic_diverged = compensation_ != nullptr && compensation_->compensation_status().diverged;
+  in.current_saturated = saturated_;
+  in.overrun_streak = overrun_streak_;
+  supervisor::OperatorCommand command;
+  if (channels_.commands.try_pop(command)) {
+    in.command = command;
+    ++status_.commands_taken;
+  }
+  decision_ = supervisor_.update(now_s, in);
+
+  // 3. The controller as the decision says, then the limiter. A bad sample is not fed to the
+  // controller: the previous command is held (slew-limited) until the supervisor decides.
+  if (!bad || decision_.mode == ControllerMode::kOff) run_controller(sample_.measurement);
+  if (!finite_all(raw_ref_A_, axes_)) {
+    ++status_.non_finite_commands;
+    notice(LoopNotice::kNonFiniteCommand, now_s, 0.0);
+  }
+  limit(saturated_);
+
+  // 4. Out to the rig, then to the observers.
+  const RigStatus write_status = rig_.write(command_);
+  if (write_status != RigStatus::kOk) {
+    ++status_.rig_errors;
+    notice(LoopNotice::kRigWriteFailed, now_s, static_cast<double>(write_status));
+  }
+  push_events(now_s);
+  TelemetryRecord rec;
+  rec.t_s = now_s;
+  rec.seq = sample_.seq;
+  rec.measurement = sample_.measurement;
+  rec.current_ref_A = command_.current_ref_A;
+  rec.state = decision_.state;
+  rec.mode = decision_.mode;
+  (void)channels_.telemetry.try_push(rec);
+
+  ++periods_;
+  status_.t_s = now_s;
+  const auto every =
+      static_cast<std::uint64_t>(std::max(1.0, std::round(kStatusEvery_s / period_s_)));
+  if (periods_ % every == 0) publish_status();
+}
+
+void RtLoop::publish_status() noexcept {
+  LoopStatus& s = status_;
+  s.periods = periods_;
+  s.state = decision_.state;
+  s.mode = decision_.mode;
+  s.coils_on = command_.coils_on;
+  s.zone = decision_.zone;
+  s.displacement_fraction = decision_.displacement_fraction;
+  s.alarms = decision_.alarms;
+  s.latched_trip = decision_.latched_trip;
+  s.displacement_m = sample_.measurement.displacement_m;
+  s.current_ref_A = command_.current_ref_A;
+  s.speed_hz = sample_.measurement.speed_hz;
+  s.latency_p50_s = latency_.quantile_s(0.5);
+  s.latency_p99_s = latency_.quantile_s(0.99);
+  s.latency_max_s = latency_.max_s();
+  s.compute_mean_s = compute_.mean_s();
+  s.compute_max_s = compute_.max_s();
+  s.telemetry_dropped = channels_.telemetry.dropped();
+  s.events_dropped = channels_.events.dropped();
+  channels_.status.write(s);
+}
+
+void RtLoop::open_coils() noexcept {
+  command_ = RigCommand{};
+  (void)rig_.write(command_);
+}
+
+void RtLoop::run(const std::atomic<bool>& stop) {
+  const RtSetupResult rt = setup_realtime_thread(config_.rt);
+  status_.realtime = rt.realtime();
+  status_.priority = rt.priority;
+  if (rt.realtime()) {
+    std::fprintf(stderr, "<6>ambd: rt thread: SCHED_FIFO priority %d, memory locked%s\n",
+                 rt.priority, config_.rt.cpu >= 0 ? ", pinned" : "");
+  } else {
+    for (const std::string& p : rt.problems) {
+      std::fprintf(stderr, "<4>ambd: rt set-up refused: %s\n", p.c_str());
+    }
+    std::fprintf(stderr,
+                 "<4>ambd: running WITHOUT real-time guarantees (SCHED_OTHER%s); fine for the "
+                 "sim rig, not for a real one\n",
+                 rt.memory_locked ? ", memory locked" : ", memory not locked");
+  }
+  status_.running = true;
+  publish_status();
+
+  const long period_ns = std::lround(period_s_ * 1e9);
+  const timespec start = now_monotonic();
+  timespec deadline = start;
+  while (!stop.load(std::memory_order_acquire)) {
+    add_ns(deadline, period_ns);
+    int err;
+    do {
+      err = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
+    } while (err == EINTR);
+    const timespec woke = now_monotonic();
+    const double latency_s = seconds_of(woke) - seconds_of(deadline);
+    latency_.add(latency_s);
+
+    period(seconds_of(deadline) - seconds_of(start));
+
+    const timespec done = now_monotonic();
+    compute_.add(seconds_of(done) - seconds_of(woke));
+    // Overrun: this period's work ended past the next deadline. Skip the missed deadlines
+    // instead of running a burst of late periods.
+    const double late_s = seconds_of(done) - (seconds_of(deadline) + period_s_);
+    if (late_s > 0.0) {
+      ++status_.overruns;
+      ++overrun_streak_;
+      const auto missed = static_cast<long>(late_s / period_s_);
+      for (long m = 0; m < missed; ++m) add_ns(deadline, period_ns);
+      notice(LoopNotice::kOverrun, seconds_of(done) - seconds_of(start), late_s);
+    } else {
+      overrun_streak_ = 0;
+    }
+  }
+  open_coils();
+  status_.running = false;
+  publish_status();
+}
+
+}  // namespace ambd::daemon

@@ -1,0 +1,153 @@
+#pragma once
+// The real-time loop: one thread, one control period after another (ARCHITECTURE.md, "One
+// control period"):
+//   rig.read -> sanity -> supervisor.update -> controller (per the decision's mode) ->
+//   limiter (current limit, slew limit, NaN guard) -> rig.write -> telemetry push
+// It talks to the rest of the daemon only through its channels: operator commands in (a
+// CommandQueue, at most one per period), events and telemetry out (SPSC rings that drop and
+// count when full), and a status snapshot out (a ParamMailbox the RT side writes), so nothing
+// a non-RT thread does can hold the loop up.
+#include <atomic>
+#include <cstdint>
+
+#include "control/compensation_control.hpp"
+#include "control/controller.hpp"
+#include "daemon/event_queue.hpp"
+#include "daemon/latency_histogram.hpp"
+#include "daemon/param_mailbox.hpp"
+#include "daemon/rig.hpp"
+#include "daemon/rt_setup.hpp"
+#include "daemon/spsc_ring.hpp"
+#include "supervisor/supervisor.hpp"
+
+namespace ambd::daemon {
+
+struct LimiterConfig {
+  double current_limit_A = 4.0;  ///< |current ref| <= this, per axis; > 0
+  double slew_A_per_s = 4.0e4;   ///< |change| <= this * period; > 0
+};
+
+struct SanityConfig {
+  /// A sensed displacement beyond this is out of the sensor's range: the sample is bad.
+  double max_displacement_m = 1e-3;
+};
+
+struct LoopConfig {
+  double rate_hz = 10000.0;
+  RtSetupRequest rt{};
+  LimiterConfig limiter{};
+  SanityConfig sanity{};
+};
+
+/// One period as the telemetry thread sees it.
+struct TelemetryRecord {
+  double t_s = 0.0;
+  std::uint64_t seq = 0;
+  control::Measurement measurement{};
+  control::AxisArray current_ref_A{};
+  supervisor::State state = supervisor::State::kIdle;
+  supervisor::ControllerMode mode = supervisor::ControllerMode::kOff;
+};
+inline constexpr std::size_t kTelemetryCapacity = 8192;
+using TelemetryRing = SpscRing<TelemetryRecord, kTelemetryCapacity>;
+
+/// What non-RT readers (logs, the web status endpoint) see of the loop: a snapshot the RT
+/// thread publishes every 10 ms and when it stops. Trivially copyable.
+struct LoopStatus {
+  bool running = false;   ///< the loop thread is in its periods
+  bool realtime = false;  ///< SCHED_FIFO + mlockall + affinity all granted
+  int priority = 0;       ///< SCHED_FIFO priority (0: SCHED_OTHER)
+  double t_s = 0.0;
+  std::uint64_t periods = 0;
+  supervisor::State state = supervisor::State::kIdle;
+  supervisor::ControllerMode mode = supervisor::ControllerMode::kOff;
+  bool coils_on = false;
+  control::IsoZone zone = control::IsoZone::kA;
+  double displacement_fraction = 0.0;
+  std::uint32_t alarms = 0;
+  supervisor::Reason latched_trip = supervisor::Reason::kNone;
+  control::AxisArray displacement_m{};
+  control::AxisArray current_ref_A{};
+  double speed_hz = 0.0;
+  // Timing, over the whole run.
+  double latency_p50_s = 0.0;  ///< wake-up latency: actual wake-up - deadline
+  double latency_p99_s = 0.0;
+  double latency_max_s = 0.0;
+  double compute_mean_s = 0.0;  ///< wake-up to rig.write done
+  double compute_max_s = 0.0;
+  std::uint64_t overruns = 0;  ///< periods whose work ended past the next deadline
+  // Channel and guard counters.
+  std::uint64_t bad_samples = 0;
+  std::uint64_t non_finite_commands = 0;
+  std::uint64_t rig_errors = 0;
+  std::uint64_t commands_taken = 0;
+  std::uint64_t telemetry_dropped = 0;
+  std::uint64_t events_dropped = 0;
+};
+using StatusBox = ParamMailbox<LoopStatus>;
+
+struct LoopChannels {
+  CommandQueue& commands;
+  EventQueue& events;
+  TelemetryRing& telemetry;
+  StatusBox& status;
+};
+
+class RtLoop {
+ public:
+  /// The loop borrows everything; all must outlive it. Throws std::invalid_argument on a
+  /// config it cannot run (rate, limits) or axes that disagree.
+  RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor& supervisor,
+         const LoopConfig& config, LoopChannels channels);
+
+  /// Real-time safe: one period at loop clock now_s [s]. No allocation, no blocking, no
+  /// exceptions; nothing non-finite reaches the rig.
+  void period(double now_s) noexcept;
+
+  /// The thread body: real-time set-up (reported in status and on stderr), then periods on
+  /// absolute deadlines (clock_nanosleep, CLOCK_MONOTONIC, TIMER_ABSTIME) until stop is set;
+  /// on the way out the coils are opened and a last status published.
+  void run(const std::atomic<bool>& stop);
+
+  /// Builds and publishes the status snapshot now (RT thread, or before/after the thread).
+  void publish_status() noexcept;
+
+  [[nodiscard]] const supervisor::Decision& last_decision() const noexcept { return decision_; }
+  [[nodiscard]] const RigCommand& last_command() const noexcept { return command_; }
+  [[nodiscard]] const RigSample& last_sample() const noexcept { return sample_; }
+  [[nodiscard]] double period_s() const noexcept { return period_s_; }
+
+ private:
+  bool sample_is_bad(const RigSample& sample) const noexcept;
+  void run_controller(const control::Measurement& m) noexcept;
+  void limit(std::array<bool, control::kMaxAxes>& saturated) noexcept;
+  void push_events(double now_s) noexcept;
+  void notice(LoopNotice what, double now_s, double value) noexcept;
+  void open_coils() noexcept;
+
+  Rig& rig_;
+  control::Controller& controller_;
+  control::CompensationControl* compensation_;  // null for a plain PID
+  supervisor::Supervisor& supervisor_;
+  LoopConfig config_;
+  LoopChannels channels_;
+  double period_s_;
+  std::size_t axes_;
+
+  RigSample sample_{};
+  std::uint64_t last_seq_ = 0;
+  bool have_seq_ = false;
+  supervisor::Decision decision_{};
+  supervisor::ControllerMode previous_mode_ = supervisor::ControllerMode::kOff;
+  control::AxisArray raw_ref_A_{};
+  RigCommand command_{};
+  std::array<bool, control::kMaxAxes> saturated_{};
+  std::uint32_t overrun_streak_ = 0;
+
+  LatencyHistogram latency_{};
+  LatencyHistogram compute_{};
+  LoopStatus status_{};
+  std::uint64_t periods_ = 0;
+};
+
+}  // namespace ambd::daemon
