@@ -180,10 +180,10 @@ TEST(RtLoop, LimiterClampsSlewsAndStopsNonFiniteCurrents) {
                      std::numeric_limits<double>::infinity(), 0.0, 0.0};
   for (int i = 0; i < 30; ++i) step();
   EXPECT_TRUE(rig.all_finite);
-  // NaN -> 0 (slewing down from 2 A at 0.1 A per period, there after 20 periods); +inf ->
-  // clamped to +2 A (slewing up from -2 A: -2 + 30 * 0.1 = 1 A). Never non-finite.
+  // Anything non-finite (NaN, +inf) -> 0, reached through the slew limit: from +-2 A at
+  // 0.1 A per period, there after 20 periods. Never non-finite on the way.
   EXPECT_NEAR(loop.last_command().current_ref_A[0], 0.0, 1e-9);
-  EXPECT_NEAR(loop.last_command().current_ref_A[1], 1.0, 1e-9);
+  EXPECT_NEAR(loop.last_command().current_ref_A[1], 0.0, 1e-9);
   loop.publish_status();
   LoopStatus s;
   ASSERT_TRUE(status->try_read(s));
