@@ -90,7 +90,8 @@ BearingObserver::BearingObserver(const HybridBearingInverse& model,
                             ? std::exp(-p.disturbance_bandwidth_rad_s * p.ts_s)
                             : -1.0;
   for (int a = 0; a < 2; ++a) {
-    gains_[a] = observer_gains(p.ts_s, j(a, a) / model.mass_kg(), pole, d_pole);
+    stiffness_per_s2_[a] = j(a, a) / model.mass_kg();
+    gains_[a] = observer_gains(p.ts_s, stiffness_per_s2_[a], pole, d_pole);
   }
 }
 
@@ -124,9 +125,13 @@ BearingEstimate BearingObserver::predict(
   for (int a = 0; a < 2; ++a) {
     const double held = au[a] + e.disturbance_m_s2[a];
     const double decaying = a0[a] - au[a];
+    // The force is evaluated where the period starts; the rotor's motion over it changes the
+    // displacement force by lambda^2 v t (first order, lambda^2 at the centre).
+    const double drift = stiffness_per_s2_[a] * e.velocity_m_s[a];
     n.position_m[a] = e.position_m[a] + e.velocity_m_s[a] * ts + held * (0.5 * ts * ts) +
-                      decaying * position_weight_;
-    n.velocity_m_s[a] = e.velocity_m_s[a] + held * ts + decaying * rate_weight_;
+                      decaying * position_weight_ + drift * (ts * ts * ts / 6.0);
+    n.velocity_m_s[a] =
+        e.velocity_m_s[a] + held * ts + decaying * rate_weight_ + drift * (0.5 * ts * ts);
     n.current_A[a] = amp_pole_ * e.current_A[a] + (1.0 - amp_pole_) * current_ref_A[a];
   }
   return n;

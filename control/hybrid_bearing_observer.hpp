@@ -37,7 +37,9 @@ struct BearingObserverParams {
 ///   predict (to k+1):    the rotor's acceleration from the nominal force (eqs 3-6, gravity) at
 ///                        x_hat with the current moving exponentially, as the amplifier (7)
 ///                        moves it, from i_hat towards the reference u held over the period:
-///                        a(t) = a_u + (a_0 - a_u) e^{-t/T} + d_hat, integrated exactly;
+///                        a(t) = a_u + (a_0 - a_u) e^{-t/T} + d_hat + lambda^2 v_hat t,
+///                        integrated exactly (the last term: the displacement force changing
+///                        as the rotor moves over the period);
 ///                        i_hat <- e^{-Ts/T} i_hat + (1 - e^{-Ts/T}) u.
 ///
 /// The gains l place the eigenvalues of the error dynamics, linearised at the centre
@@ -77,9 +79,10 @@ class BearingObserver {
   const HybridBearingInverse* model_;
   BearingObserverParams params_;
   std::array<std::array<double, 3>, 2> gains_{};
-  double amp_pole_;         // e^{-Ts/T}
-  double rate_weight_;      // int_0^Ts e^{-t/T} dt
-  double position_weight_;  // int_0^Ts int_0^t e^{-s/T} ds dt
+  std::array<double, 2> stiffness_per_s2_{};  // lambda^2 = (k_x + k_pr) / m at the centre
+  double amp_pole_;                           // e^{-Ts/T}
+  double rate_weight_;                        // int_0^Ts e^{-t/T} dt
+  double position_weight_;                    // int_0^Ts int_0^t e^{-s/T} ds dt
   BearingEstimate estimate_;
 };
 

@@ -36,5 +36,17 @@ TEST(SignalStats, EmptyOrNaNRecordsGiveNaN) {
   EXPECT_TRUE(std::isnan(rms(x)));
 }
 
+TEST(SignalStats, MeanAndRangeAreSigned) {
+  const std::vector<double> x = {0.5, -2.5, 1.0, 4.0};
+  EXPECT_DOUBLE_EQ(mean(x), 0.75);
+  EXPECT_EQ(range(x).min, -2.5);
+  EXPECT_EQ(range(x).max, 4.0);
+  EXPECT_TRUE(std::isnan(mean({})));
+  EXPECT_TRUE(std::isnan(range({}).min));
+  const std::vector<double> bad = {1.0, std::nan(""), -3.0};
+  EXPECT_TRUE(std::isnan(range(bad).max));
+  EXPECT_TRUE(std::isnan(range(bad).min));
+}
+
 }  // namespace
 }  // namespace ambd::control
