@@ -22,6 +22,9 @@ const CompoundControllerParams& checked(const CompoundControllerParams& p) {
   if (!(std::isfinite(p.rc_delay_s) && p.rc_delay_s >= 0.0 && p.rc_delay_s <= 10.0)) {
     throw std::invalid_argument("CompoundController: rc_delay_s must be in [0, 10]");
   }
+  if (!(std::isfinite(p.rc_ramp_s) && p.rc_ramp_s >= 0.0 && p.rc_ramp_s <= 10.0)) {
+    throw std::invalid_argument("CompoundController: rc_ramp_s must be in [0, 10]");
+  }
   if (!(std::isfinite(p.min_speed_hz) && p.min_speed_hz > 0.0)) {
     throw std::invalid_argument("CompoundController: min_speed_hz must be > 0");
   }
@@ -57,6 +60,7 @@ CompoundController::CompoundController(const CompoundControllerParams& params)
       estimator_(params.calibration, table_) {
   if (!pid_.set_bias(params.bias_A)) throw std::invalid_argument("CompoundController: bias_A");
   rc_delay_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_delay_s / params.dt_s));
+  rc_ramp_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_ramp_s / params.dt_s));
   reset();
 }
 
@@ -64,7 +68,7 @@ CompoundController::CompoundController(const CompoundControllerParams& params)
 // compensation is enabled again (or reset()).
 void CompoundController::reset_parts() noexcept {
   for (AdaptiveNotch& n : notches_) n.reset();
-  for (RepetitiveController& r : rcs_) r.reset();
+  for (RepetitiveController& r : rcs_) r.start();  // keeps the input filters settled
   for (StiffnessCompensation& g : gcms_) g.reset();
   target_A_.fill(0.0);
 }
@@ -72,6 +76,7 @@ void CompoundController::reset_parts() noexcept {
 void CompoundController::reset() noexcept {
   pid_.reset();
   reset_parts();
+  for (RepetitiveController& r : rcs_) r.reset();
   for (NotchDivergenceMonitor& m : monitors_) m.reset();
   estimator_.reset();
   calibrating_ = false;
@@ -80,6 +85,28 @@ void CompoundController::reset() noexcept {
   compensating_ = params_.compensating_at_start;
   starting_ = compensating_;
   last_command_A_.fill(0.0);
+}
+
+// Bumpless hand-over to the PID alone. The PID has been fed the displacement without its
+// synchronous part (and without runout); from now on it sees the raw displacement. It is stepped
+// again on the last kHistory raw samples, which puts its previous error and its (almost
+// unfiltered) derivative where the raw signal has them, and then tracks the last command minus
+// that derivative: Pid::track assumes the next input equals the last one, while the derivative
+// of a running 1x displacement is ~0.1 A for paper A at 200 Hz and nearly the same from one
+// sample to the next. The next output then continues from the last command up to the signal's
+// own change in one period. Without the re-steps the P term would jump by kp x_hat (40 mA) and
+// the D term by kd x_hat / Ts (0.9 A) when the notch's estimate leaves the PID's input.
+void CompoundController::rebase_pid() noexcept {
+  AxisArray scratch{};
+  for (std::size_t j = 0; j < kHistory; ++j) {
+    const std::size_t slot = (history_next_ + j) % kHistory;  // oldest first
+    Measurement m = last_raw_;
+    m.displacement_m = raw_history_[slot];
+    pid_.step(m, ref_history_[slot], scratch);
+  }
+  AxisArray target = last_command_A_;
+  for (std::size_t a = 0; a < params_.axes; ++a) target[a] -= pid_.axis(a).derivative_A();
+  pid_.track(target);
 }
 
 bool CompoundController::enable_compensation() noexcept {
@@ -96,7 +123,7 @@ bool CompoundController::enable_compensation() noexcept {
 }
 
 void CompoundController::disable_compensation() noexcept {
-  if (compensating_ && !suspended_) pid_.track(last_command_A_);
+  if (compensating_ && !suspended_) rebase_pid();
   compensating_ = false;
   suspended_ = false;
   starting_ = false;
@@ -174,7 +201,7 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   if (compensating_) {
     const bool slow = !(speed_hz >= params_.min_speed_hz);
     if (slow && !suspended_) {
-      pid_.track(last_command_A_);
+      rebase_pid();
       reset_parts();
       suspended_ = true;
     } else if (!slow && suspended_) {
@@ -184,6 +211,10 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   }
   const bool active = compensating_ && !suspended_;
 
+  last_raw_ = measurement;
+  raw_history_[history_next_] = measurement.displacement_m;
+  ref_history_[history_next_] = position_ref_m;
+  history_next_ = (history_next_ + 1) % kHistory;
   Measurement seen = measurement;  // what the PID is given
   AxisArray& d = seen.displacement_m;
   if (calibrating_) {
@@ -240,16 +271,28 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
     rc_started_ = false;
     rc_wait_samples_ = parts.anf ? rc_delay_samples_ : 0;
   }
-  if (active && parts.rc) {
-    if (!rc_started_ && rc_wait_samples_ > 0) {
-      --rc_wait_samples_;
-    } else {
-      for (std::size_t a = 0; a < n; ++a) {
-        const double error = measurement.current_A[a] - target_A_[a];
-        if (!rc_started_) rcs_[a].start(std::isfinite(error) ? error : 0.0);
-        u[a] += rcs_[a].step(angle, speed_hz, error);
+  // The RC's input filter runs every period, so it is settled whenever the RC starts.
+  if (parts.rc) {
+    const bool run = active && (rc_started_ || rc_wait_samples_ == 0);
+    // The gain ramps up from zero over rc_ramp_s after the start (see the header).
+    const std::uint64_t count = rc_started_ ? rc_ramp_count_ : 0;
+    const double ramp = rc_ramp_samples_ == 0 || count >= rc_ramp_samples_
+                            ? 1.0
+                            : static_cast<double>(count) / static_cast<double>(rc_ramp_samples_);
+    if (active && !run) --rc_wait_samples_;
+    for (std::size_t a = 0; a < n; ++a) {
+      const double error = measurement.current_A[a] - target_A_[a];
+      if (!run) {
+        rcs_[a].observe(error);
+        continue;
       }
+      if (!rc_started_) rcs_[a].start();
+      u[a] += rcs_[a].step(angle, speed_hz, error, ramp);
+    }
+    if (run) {
+      if (!rc_started_) rc_ramp_count_ = 0;
       rc_started_ = true;
+      if (rc_ramp_count_ <= rc_ramp_samples_) ++rc_ramp_count_;
     }
   }
 

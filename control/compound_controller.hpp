@@ -99,6 +99,8 @@ struct CompoundControllerParams {
   bool fallback_on_divergence = true;
   /// With the notch on, the RC starts this long after the other parts (see the header).
   double rc_delay_s = 0.1;
+  /// The RC's gain ramps from 0 to its value over this time after it starts (0 = a step).
+  double rc_ramp_s = 0.0;
   double min_speed_hz = 5.0;  ///< compensation is held off below this speed
   bool compensating_at_start = false;
 };
@@ -121,7 +123,8 @@ class CompoundController final : public Controller, public CompensationControl {
 
   bool enable_compensation() noexcept override;
   void disable_compensation() noexcept override;
-  /// The fallback: PID only from the next period, continuing from the last command.
+  /// The fallback: PID only from the next period, continuing from the last command (the PID is
+  /// re-based on the last sample and tracks the last command: see rebase_pid in the .cpp).
   void drop_to_pid() noexcept { disable_compensation(); }
   bool start_runout_calibration() noexcept override;
   bool finish_runout_calibration() noexcept override;
@@ -157,6 +160,7 @@ class CompoundController final : public Controller, public CompensationControl {
   static constexpr std::size_t kMaxPlanes = kMaxAxes / 2;
   [[nodiscard]] std::size_t planes() const noexcept { return params_.axes / 2; }
   void reset_parts() noexcept;
+  void rebase_pid() noexcept;
 
   CompoundControllerParams params_;
   PidController pid_;
@@ -173,10 +177,18 @@ class CompoundController final : public Controller, public CompensationControl {
   bool rc_started_ = false;
   std::uint64_t rc_wait_samples_ = 0;
   std::uint64_t rc_delay_samples_ = 0;
+  std::uint64_t rc_ramp_samples_ = 0;
+  std::uint64_t rc_ramp_count_ = 0;
   bool calibrating_ = false;
   bool fell_back_ = false;
   AxisArray last_command_A_{};
   AxisArray target_A_{};
+  // The last samples as the PID alone would see them, for the bumpless hand-over.
+  static constexpr std::size_t kHistory = 3;
+  Measurement last_raw_{};
+  std::array<AxisArray, kHistory> raw_history_{};
+  std::array<AxisArray, kHistory> ref_history_{};
+  std::size_t history_next_ = 0;
 };
 
 }  // namespace ambd::control

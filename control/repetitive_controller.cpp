@@ -92,6 +92,9 @@ void RepetitiveController::clear() noexcept {
   memory_.reset();
   output_.reset();
   output_A_ = 0.0;
+  memory_mean_ = 0.0;
+  mean_sum_ = 0.0;
+  mean_travelled_rad_ = 0.0;
 }
 
 void RepetitiveController::reset() noexcept {
@@ -101,9 +104,18 @@ void RepetitiveController::reset() noexcept {
   travelled_rad_ = 0.0;
 }
 
-void RepetitiveController::start(double error_A) noexcept {
-  reset();
-  input_.settle(error_A);
+void RepetitiveController::start() noexcept {
+  clear();
+  running_ = false;
+  travelled_rad_ = 0.0;
+}
+
+void RepetitiveController::observe(double error_A) noexcept {
+  if (!std::isfinite(error_A)) {
+    ++rejected_;
+    return;
+  }
+  (void)input_.step(error_A);
 }
 
 bool RepetitiveController::set_gain(double gain_A_per_A) noexcept {
@@ -118,12 +130,11 @@ bool RepetitiveController::set_forgetting(double forgetting) noexcept {
   return memory_.set_forgetting(forgetting);
 }
 
-void RepetitiveController::track_revolution(double angle_rad, double speed_hz) noexcept {
-  const double step = std::remainder(angle_rad - last_angle_rad_, kTwoPi);
-  last_angle_rad_ = angle_rad;
-  if (step > 0.0) travelled_rad_ += step;
+void RepetitiveController::track_revolution(double advance_rad, double speed_hz) noexcept {
+  if (advance_rad > 0.0) travelled_rad_ += advance_rad;
   if (travelled_rad_ >= kTwoPi) {
-    travelled_rad_ = std::fmod(travelled_rad_, kTwoPi);
+    travelled_rad_ -= kTwoPi;
+    if (travelled_rad_ >= kTwoPi) travelled_rad_ = 0.0;
     revolution_speed_hz_ = speed_hz;
   }
   const double fraction = params_.reset_speed_jump_fraction;
@@ -136,12 +147,14 @@ void RepetitiveController::track_revolution(double angle_rad, double speed_hz) n
   }
 }
 
-double RepetitiveController::step(double angle_rad, double speed_hz, double error_A) noexcept {
-  if (!std::isfinite(angle_rad) || !std::isfinite(speed_hz) || !std::isfinite(error_A)) {
+double RepetitiveController::step(double angle_rad, double speed_hz, double error_A,
+                                  double input_scale) noexcept {
+  if (!std::isfinite(angle_rad) || !std::isfinite(speed_hz) || !std::isfinite(error_A) ||
+      !std::isfinite(input_scale)) {
     ++rejected_;
     return output_A_;
   }
-  const double e = input_.step(error_A);
+  const double e = input_.step(error_A) * input_scale;
   if (!(speed_hz >= params_.min_speed_hz)) {
     if (running_) {
       clear();
@@ -150,15 +163,31 @@ double RepetitiveController::step(double angle_rad, double speed_hz, double erro
     }
     return output_A_;
   }
+  double advance = 0.0;
   if (!running_) {
     running_ = true;
     revolution_speed_hz_ = speed_hz;
     travelled_rad_ = 0.0;
-    last_angle_rad_ = angle_rad;
   } else {
-    track_revolution(angle_rad, speed_hz);
+    // The angle's advance this period, wrapped to [-pi, pi) (it moves by far less than a turn).
+    advance = angle_rad - last_angle_rad_;
+    if (advance < -std::numbers::pi) advance += kTwoPi;
+    if (advance >= std::numbers::pi) advance -= kTwoPi;
+    track_revolution(advance, speed_hz);
   }
-  (void)memory_.accumulate(angle_rad, e);
+  last_angle_rad_ = angle_rad;
+  // The memory's DC tooth: the content the last revolution left has its angular mean removed
+  // as it is read back (see the header comment), so DC and slow drifts never accumulate.
+  const double v = memory_.accumulate(angle_rad, e - params_.forgetting * memory_mean_);
+  if (advance > 0.0) {
+    mean_sum_ += v * advance;
+    mean_travelled_rad_ += advance;
+    if (mean_travelled_rad_ >= kTwoPi) {
+      memory_mean_ = mean_sum_ / mean_travelled_rad_;
+      mean_sum_ = 0.0;
+      mean_travelled_rad_ = 0.0;
+    }
+  }
   const double lead_rad = params_.lead_samples * params_.dt_s * kTwoPi * speed_hz;
   const double y = output_.step(memory_.previous(lead_rad));
   const double u =

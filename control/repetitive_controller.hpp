@@ -32,6 +32,15 @@
 //   exactly marginal mode in which noise piles up).
 // - Q sits outside the memory's recursion (after the read), as in eq (10)-(12): inside it, a
 //   first-order Q would cap the 1x internal-model gain near 18 dB.
+// - The memory's DC tooth. Below the fundamental S0 is not small for an open-loop unstable
+//   plant (|S0| ~ 0.3 for paper A's loop under 30 Hz, phase near 180 deg), and G1' turns the
+//   phase by up to +180 deg there, so |a_f + X| exceeds 1 by a few 1e-4 around 1 rad/s with
+//   a_f close to 1: a mode growing over tens of seconds. Content that slow is constant over a
+//   revolution: it is the angular mean of the memory. The memory is therefore read back with
+//   the angular mean of the last whole revolution removed, v_k = a_f (v(theta - 2 pi) - mean)
+//   + e_k: its DC tooth has coefficient 0 instead of a_f, and every harmonic (angular mean 0)
+//   is untouched. This is also what keeps a DC transient at the input (a reference step, the
+//   start) from being stored for 1/(1 - a_f) revolutions.
 // The forgetting factor a_f also keeps the RC's 1x internal model finite where the adaptive
 // notch models 1x as well (REPORT.md A5: with a_f = 1 no notch phase is stable below ~95 Hz).
 //
@@ -43,6 +52,13 @@
 // sit outside the phase margin the design had at the new speed); slower changes
 // are re-learnt continuously at the RC's own rate. Below min_speed_hz the RC is reset and its
 // output is zero (the angle no longer advances enough to index the memory usefully).
+//
+// Starting: the input filter G1' has a slow pole (dc_block, tau 0.16 s by default). Switched on
+// into an error that carries harmonic currents, from any initial state, it produces a transient
+// that decays at that slow pole; the memory accumulates it and the RC plays it back for about a
+// second (in the compound controller this shows as a 1x force error of several dB). So the
+// owner feeds the input filter all the time (observe()) and start() clears only the memory and
+// the output filter.
 //
 // Everything after construction is real-time safe (fixed-size state, no allocation, noexcept).
 // Non-finite inputs change nothing and the last output is returned; nothing non-finite leaves.
@@ -89,13 +105,18 @@ class RepetitiveController {
 
   /// Real-time safe: one period. angle_rad the rotor angle of this sample, speed_hz the
   /// measured speed (>= 0), error_A = measured current - current target. Returns u [A].
-  double step(double angle_rad, double speed_hz, double error_A) noexcept;
+  /// input_scale multiplies what enters the memory (after the input filter): a soft start
+  /// ramps it from 0 to 1 (see the header comment on starting).
+  double step(double angle_rad, double speed_hz, double error_A, double input_scale = 1.0) noexcept;
 
   /// Real-time safe: memory and filters to zero, output zero.
   void reset() noexcept;
-  /// Real-time safe: resets and starts so that a constant error_A (the present DC current)
-  /// makes no transient through the DC block: call when switching the RC on.
-  void start(double error_A) noexcept;
+  /// Real-time safe: while the RC is off, steps only its input filter with the error, so that
+  /// the filter is in steady state when the RC starts.
+  void observe(double error_A) noexcept;
+  /// Real-time safe: memory and output to zero, the input filter kept: call when switching the
+  /// RC on after observe() ran (see the header comment on starting).
+  void start() noexcept;
 
   /// Real-time safe: new gain (bumpless: the memory is kept). Refused if not finite or < 0.
   bool set_gain(double gain_A_per_A) noexcept;
@@ -117,7 +138,7 @@ class RepetitiveController {
 
  private:
   void clear() noexcept;
-  void track_revolution(double angle_rad, double speed_hz) noexcept;
+  void track_revolution(double advance_rad, double speed_hz) noexcept;
 
   RepetitiveControllerParams params_;
   Biquad input_;         // G1' = s (s + g1_zero) / (s + dc_block)^2
@@ -128,6 +149,9 @@ class RepetitiveController {
   double revolution_speed_hz_ = 0.0;  // speed at the start of the revolution in progress
   double travelled_rad_ = 0.0;        // angle since that start
   double last_angle_rad_ = 0.0;
+  double memory_mean_ = 0.0;  // angular mean of what the last whole revolution stored
+  double mean_sum_ = 0.0;
+  double mean_travelled_rad_ = 0.0;
   std::uint64_t rejected_ = 0;
   std::uint64_t speed_resets_ = 0;
 };
