@@ -286,7 +286,10 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
         rcs_[a].observe(error);
         continue;
       }
-      if (!rc_started_) rcs_[a].start();
+      if (!rc_started_) {
+        rcs_[a].start();
+        (void)rcs_[a].set_forgetting_1x(parts.anf ? params_.rc_forgetting_1x : 1.0);
+      }
       u[a] += rcs_[a].step(angle, speed_hz, error, ramp);
     }
     if (run) {

@@ -97,6 +97,9 @@ struct CompoundControllerParams {
   RunoutEstimatorParams calibration;
   NotchDivergenceParams monitor;
   bool fallback_on_divergence = true;
+  /// With the notch on, the forgetting factor of the RC's 1x tooth (0: the RC leaves 1x to the
+  /// notch and the stiffness compensation; >= rc.forgetting: none of its own). See the header.
+  double rc_forgetting_1x = 1.0;
   /// With the notch on, the RC starts this long after the other parts (see the header).
   double rc_delay_s = 0.1;
   /// The RC's gain ramps from 0 to its value over this time after it starts (0 = a step).

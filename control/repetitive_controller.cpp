@@ -94,6 +94,8 @@ void RepetitiveController::clear() noexcept {
   output_A_ = 0.0;
   memory_mean_ = 0.0;
   mean_sum_ = 0.0;
+  memory_1x_ = 0.0;
+  sum_1x_ = 0.0;
   mean_travelled_rad_ = 0.0;
 }
 
@@ -124,10 +126,28 @@ bool RepetitiveController::set_gain(double gain_A_per_A) noexcept {
   return true;
 }
 
+bool RepetitiveController::set_forgetting_1x(double forgetting_1x) noexcept {
+  if (!(forgetting_1x >= 0.0 && forgetting_1x <= 1.0)) return false;
+  const bool was = exclude_1x_;
+  // The 1x tooth's coefficient becomes min(a_1, a_f): remove the fraction 1 - a_1 / a_f of the
+  // 1x component as the memory is read back.
+  const double a1 = std::min(forgetting_1x, params_.forgetting);
+  removal_1x_ = params_.forgetting > 0.0 ? 1.0 - a1 / params_.forgetting : 0.0;
+  forgetting_1x_ = forgetting_1x;
+  exclude_1x_ = removal_1x_ > 0.0;
+  if (!was) {
+    memory_1x_ = 0.0;
+    sum_1x_ = 0.0;
+  }
+  return true;
+}
+
 bool RepetitiveController::set_forgetting(double forgetting) noexcept {
   if (!(forgetting >= 0.0 && forgetting < 1.0)) return false;
   params_.forgetting = forgetting;
-  return memory_.set_forgetting(forgetting);
+  const bool ok = memory_.set_forgetting(forgetting);
+  if (exclude_1x_) (void)set_forgetting_1x(forgetting_1x_);
+  return ok;
 }
 
 void RepetitiveController::track_revolution(double advance_rad, double speed_hz) noexcept {
@@ -176,15 +196,25 @@ double RepetitiveController::step(double angle_rad, double speed_hz, double erro
     track_revolution(advance, speed_hz);
   }
   last_angle_rad_ = angle_rad;
-  // The memory's DC tooth: the content the last revolution left has its angular mean removed
-  // as it is read back (see the header comment), so DC and slow drifts never accumulate.
-  const double v = memory_.accumulate(angle_rad, e - params_.forgetting * memory_mean_);
+  // The memory's DC tooth (and, with exclude_1x, its 1x tooth): the content the last
+  // revolution left has its angular mean (and 1x component) removed as it is read back (see the
+  // header comment), so DC and slow drifts never accumulate (and 1x is not modelled).
+  std::complex<double> rotor(0.0, 0.0);
+  double removed = memory_mean_;
+  if (exclude_1x_) {
+    rotor = std::complex<double>(std::cos(angle_rad), std::sin(angle_rad));
+    removed += removal_1x_ * (memory_1x_ * rotor).real();
+  }
+  const double v = memory_.accumulate(angle_rad, e - params_.forgetting * removed);
   if (advance > 0.0) {
     mean_sum_ += v * advance;
+    if (exclude_1x_) sum_1x_ += v * advance * std::conj(rotor);
     mean_travelled_rad_ += advance;
     if (mean_travelled_rad_ >= kTwoPi) {
       memory_mean_ = mean_sum_ / mean_travelled_rad_;
+      memory_1x_ = 2.0 * sum_1x_ / mean_travelled_rad_;
       mean_sum_ = 0.0;
+      sum_1x_ = 0.0;
       mean_travelled_rad_ = 0.0;
     }
   }

@@ -120,6 +120,12 @@ class RepetitiveController {
 
   /// Real-time safe: new gain (bumpless: the memory is kept). Refused if not finite or < 0.
   bool set_gain(double gain_A_per_A) noexcept;
+  /// Real-time safe: a forgetting factor of its own for the memory's 1x tooth, a_1 in [0, 1]
+  /// (used as min(a_1, a_f); a_1 >= a_f: no separate 1x forgetting). a_1 = 0 empties the 1x
+  /// tooth every revolution, as the DC tooth always is: the RC then leaves 1x alone. See the
+  /// header comment. Refused outside [0, 1].
+  bool set_forgetting_1x(double forgetting_1x) noexcept;
+  [[nodiscard]] bool separate_1x_forgetting() const noexcept { return exclude_1x_; }
   /// Real-time safe: new forgetting factor in [0, 1); refused otherwise.
   bool set_forgetting(double forgetting) noexcept;
 
@@ -152,6 +158,11 @@ class RepetitiveController {
   double memory_mean_ = 0.0;  // angular mean of what the last whole revolution stored
   double mean_sum_ = 0.0;
   double mean_travelled_rad_ = 0.0;
+  bool exclude_1x_ = false;  // a 1x removal is active
+  double removal_1x_ = 0.0;  // fraction of the 1x component removed as the memory is read
+  double forgetting_1x_ = 1.0;
+  std::complex<double> memory_1x_{0.0, 0.0};  // 1x component of what the last revolution stored
+  std::complex<double> sum_1x_{0.0, 0.0};
   std::uint64_t rejected_ = 0;
   std::uint64_t speed_resets_ = 0;
 };

@@ -227,6 +227,7 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
   p.min_speed_hz = section.number("min_speed_hz", p.min_speed_hz, Range{0.1, 5000.0});
   p.rc_delay_s = section.number("rc_delay_s", p.rc_delay_s, Range{0.0, 10.0});
   p.rc_ramp_s = section.number("rc_ramp_s", p.rc_ramp_s, Range{0.0, 10.0});
+  p.rc_forgetting_1x = section.number("rc_forgetting_1x", p.rc_forgetting_1x, Range{0.0, 1.0});
   p.compensating_at_start = section.boolean("compensating_at_start", false);
 
   auto controller = std::make_unique<control::CompoundController>(p);
