@@ -28,11 +28,11 @@ struct DecoupledLqrParams {
   LqrForm form = LqrForm::kDiscrete;
   /// Periods between sampling and the amplifier seeing the command (the rig's; 0..3).
   int delay_samples = 1;
-  double observer_bandwidth_rad_s = 12000.0;  ///< see BearingObserverParams
-  double disturbance_bandwidth_rad_s = 0.0;   ///< 0: no disturbance estimate (inverse alone)
-  double current_correction = 0.1;            ///< see BearingObserverParams
-  double output_limit_A = 2.0;                ///< symmetric limit on the current reference
-  double min_determinant_ratio = 0.5;         ///< see HybridBearingInverse
+  double observer_bandwidth_rad_s = 5000.0;  ///< see BearingObserverParams
+  double disturbance_bandwidth_rad_s = 0.0;  ///< 0: no disturbance estimate (inverse alone)
+  double current_correction = 0.1;           ///< see BearingObserverParams
+  double output_limit_A = 2.0;               ///< symmetric limit on the current reference
+  double min_determinant_ratio = 0.5;        ///< see HybridBearingInverse
 };
 
 /// What the supervisor reads to decide on the fallback.

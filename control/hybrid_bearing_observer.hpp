@@ -21,7 +21,7 @@ struct BearingObserverParams {
   double ts_s = 1e-4;
   double amplifier_time_constant_s = 0.0;  ///< T_AMP of eq (7), nominal
   /// Two poles of the position/velocity error at e^{-omega Ts} (a discrete-time double pole).
-  double bandwidth_rad_s = 12000.0;
+  double bandwidth_rad_s = 5000.0;
   /// Pole of the disturbance estimate; 0 switches the disturbance state off (it stays 0).
   double disturbance_bandwidth_rad_s = 0.0;
   /// Weight of the sensed current against the amplifier model's prediction, in [0, 1]:

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "control/decoupled_lqr_controller.hpp"
 #include "daemon/controller_factory.hpp"
 #include "daemon/json_reader.hpp"
 #include "daemon/plant_factory.hpp"
@@ -105,6 +106,15 @@ Scenario load_scenario(const std::string& path) {
     ObjectReader c(src, controller_value, "/controller");
     s.controller = config::make_controller(c, s.plant->axes(), s.control_period_s());
     c.finish();
+  }
+
+  // A controller that models the computation delay must model the one the loop has.
+  if (const auto* d = dynamic_cast<const control::DecoupledLqrController*>(s.controller.get());
+      d != nullptr && d->params().delay_samples != s.computation_delay_samples) {
+    root.fail("controller", "the decoupled controller's delay_samples (" +
+                                std::to_string(d->params().delay_samples) +
+                                ") must equal computation_delay_samples (" +
+                                std::to_string(s.computation_delay_samples) + ")");
   }
 
   if (root.has("speed_profile")) {

@@ -250,6 +250,23 @@ def main():
                         1e3 * sr["rise_time_s"], fmt(None if settle is None else 1e3 * settle, 1),
                         rep["touchdowns"]))
         emit("")
+
+        # 4. What the stiffness costs: noise.
+        emit("## 4. Noise at rest")
+        emit("")
+        emit("The nominal plant levitated without commands (window 0.1-0.2 s of the 20 um step "
+             "scenario): rms about the mean of the current reference, the coil current and the "
+             "rotor's y. The paper's Q asks for a 5475 rad/s pole, so the decoupled loops pass "
+             "more sensor noise into the coils than the PID (86.8 Hz crossover).")
+        emit("")
+        emit("| controller | i_ref_x [mA rms] | i_x [mA rms] | y_true [um rms] |")
+        emit("|---|---|---|---|")
+        for cname, c in CONTROLLERS:
+            w = windows(r.run(CASES[0][1], c, commands=False))[0]
+            ac = lambda sig: (max(0.0, w["rms"][sig] ** 2 - w["mean"][sig] ** 2)) ** 0.5
+            emit("| %s | %.1f | %.1f | %.3f |" % (cname, 1e3 * ac("i_ref_x"), 1e3 * ac("i_x"),
+                                                   1e6 * ac("y_true")))
+        emit("")
         emit("(%d runs of `ambd simulate`.)" % r.count)
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, "w") as f:

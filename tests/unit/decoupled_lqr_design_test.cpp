@@ -196,6 +196,7 @@ TEST(BearingObserver, EstimatesTheVelocity) {
   BearingObserverParams op;
   op.ts_s = kTs;
   op.amplifier_time_constant_s = kTamp;
+  op.bandwidth_rad_s = 12000.0;
   BearingObserver obs(nominal, op);
   for (int k = 0; k < 20; ++k) {  // 2 ms: 24 time constants of the 12000 rad/s observer
     const Measurement m = plant.sample();

@@ -44,7 +44,7 @@ TEST(RealtimeAllocation, DecoupledLqrStepDoesNotAllocate) {
     for (int k = 0; k < 100000; ++k) {
       Measurement m = plant.sample();
       if (k % 9973 == 5000) m.displacement_m[0] = std::nan("");  // NaN guard
-      if (k % 9973 == 7000) m.displacement_m[1] = 0.199e-3;      // determinant guard
+      if (k % 9973 == 7000) m.displacement_m[1] = 0.5e-3;        // corrupt: the determinant guard
       const AxisArray ref{(k / 5000) % 2 == 1 ? 20e-6 : 0.0, 0.0, 0.0, 0.0};
       controller.step(m, ref, out);
       plant.step(kTs, applied);
