@@ -26,7 +26,7 @@ struct BearingObserverParams {
   double disturbance_bandwidth_rad_s = 0.0;
   /// Weight of the sensed current against the amplifier model's prediction, in [0, 1]:
   /// i_hat = i_pred + c (i_sensed - i_pred). 1 trusts the sensor alone, 0 the model alone.
-  double current_correction = 0.1;
+  double current_correction = 0.02;
 };
 
 /// An extended-state (Luenberger) observer on the nominal nonlinear model, current-estimator

@@ -109,5 +109,18 @@ TEST(DecoupledRobustnessCli, ShippedDecoupledScenariosRun) {
   }
 }
 
+// The controller models the loop's computation delay; a scenario with another one is refused.
+TEST(DecoupledRobustnessCli, DelayMismatchIsRefused) {
+  nlohmann::json s = read_json_file(repo_path("config/scenarios/paper_b_decoupled_step_20um.json"));
+  s["computation_delay_samples"] = 2;
+  const auto in = scratch_path(kDir, "delay_mismatch.json");
+  write_json_file(in, s);
+  const CliRun r = run_ambd("simulate " + in.string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("delay_samples (1) must equal computation_delay_samples (2)"),
+            std::string::npos)
+      << r.output;
+}
+
 }  // namespace
 }  // namespace ambd::test
