@@ -163,9 +163,11 @@ def main():
         emit("| case | " + " | ".join("%s, noise-free" % c[0] for c in CONTROLLERS) +
              " | " + " | ".join("%s, no x command" % c[0] for c in CONTROLLERS) + " |")
         emit("|---|" + "---|" * (2 * len(CONTROLLERS)))
+        floors = []
         for name, scn, *_ in CASES:
             quiet = [y_excursion_um(r.run(scn, c, noise=False)) for _, c in CONTROLLERS]
             floor = [y_excursion_um(r.run(scn, c, commands=False)) for _, c in CONTROLLERS]
+            floors += floor[1:]
             emit("| %s | %s | %s |" % (name, " | ".join(fmt(v, 3) for v in quiet),
                                        " | ".join(fmt(v, 3) for v in floor)))
         emit("")
@@ -184,9 +186,9 @@ def main():
                  nominal_kx(nominal_params()), round(100 * GOAL)))
         emit("")
         emit("The decoupled excursions with noise are mostly the noise floor of section 1 "
-             "(about 0.08-0.1 um); the noise-free columns are the coupling the model error "
+             "(%.2f-%.2f um); the noise-free columns are the coupling the model error "
              "leaves. Where the PID's x reaches the touchdown ring (touchdowns > 0) its y "
-             "excursion includes the contact.")
+             "excursion includes the contact." % (min(floors), max(floors)))
         emit("")
         worst = {}
         for name, scn, *_ in CASES[1:]:
@@ -244,9 +246,10 @@ def main():
                     own = " (%.1f %%)" % (100 * sr["overshoot"]) if abs(
                         sr["steady_state_error"]) > 0.05 else ""
                     settle = sr["settling_time_s"]
+                    error = sr["steady_state_error"] if abs(sr["steady_state_error"]) >= 5e-4 else 0.0
                     emit("| %s | %s | %s | %.1f | %.1f %%%s | %.1f | %+.1f %% | %.1f | %s | %d |" % (
                         name, plant, cname, 1e6 * sr["peak"], 100 * max(0.0, over), own,
-                        1e6 * sr["final"], 100 * sr["steady_state_error"],
+                        1e6 * sr["final"], 100 * error,
                         1e3 * sr["rise_time_s"], fmt(None if settle is None else 1e3 * settle, 1),
                         rep["touchdowns"]))
         emit("")
