@@ -30,7 +30,7 @@ struct DecoupledLqrParams {
   int delay_samples = 1;
   double observer_bandwidth_rad_s = 5000.0;  ///< see BearingObserverParams
   double disturbance_bandwidth_rad_s = 0.0;  ///< 0: no disturbance estimate (inverse alone)
-  double current_correction = 0.02;           ///< see BearingObserverParams
+  double current_correction = 0.02;          ///< see BearingObserverParams
   double output_limit_A = 2.0;               ///< symmetric limit on the current reference
   double min_determinant_ratio = 0.5;        ///< see HybridBearingInverse
 };
