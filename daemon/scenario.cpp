@@ -7,6 +7,7 @@
 
 #include "control/compensation_control.hpp"
 
+#include "control/decoupled_lqr_controller.hpp"
 #include "daemon/controller_factory.hpp"
 #include "daemon/json_reader.hpp"
 #include "daemon/plant_factory.hpp"
@@ -129,6 +130,15 @@ Scenario load_scenario(const std::string& path) {
     ObjectReader c(src, controller_value, "/controller");
     s.controller = config::make_controller(c, s.plant->axes(), s.control_period_s());
     c.finish();
+  }
+
+  // A controller that models the computation delay must model the one the loop has.
+  if (const auto* d = dynamic_cast<const control::DecoupledLqrController*>(s.controller.get());
+      d != nullptr && d->params().delay_samples != s.computation_delay_samples) {
+    root.fail("controller", "the decoupled controller's delay_samples (" +
+                                std::to_string(d->params().delay_samples) +
+                                ") must equal computation_delay_samples (" +
+                                std::to_string(s.computation_delay_samples) + ")");
   }
 
   if (root.has("speed_profile")) {

@@ -163,9 +163,11 @@ def main():
         emit("| case | " + " | ".join("%s, noise-free" % c[0] for c in CONTROLLERS) +
              " | " + " | ".join("%s, no x command" % c[0] for c in CONTROLLERS) + " |")
         emit("|---|" + "---|" * (2 * len(CONTROLLERS)))
+        floors = []
         for name, scn, *_ in CASES:
             quiet = [y_excursion_um(r.run(scn, c, noise=False)) for _, c in CONTROLLERS]
             floor = [y_excursion_um(r.run(scn, c, commands=False)) for _, c in CONTROLLERS]
+            floors += floor[1:]
             emit("| %s | %s | %s |" % (name, " | ".join(fmt(v, 3) for v in quiet),
                                        " | ".join(fmt(v, 3) for v in floor)))
         emit("")
@@ -184,9 +186,9 @@ def main():
                  nominal_kx(nominal_params()), round(100 * GOAL)))
         emit("")
         emit("The decoupled excursions with noise are mostly the noise floor of section 1 "
-             "(about 0.08-0.1 um); the noise-free columns are the coupling the model error "
+             "(%.2f-%.2f um); the noise-free columns are the coupling the model error "
              "leaves. Where the PID's x reaches the touchdown ring (touchdowns > 0) its y "
-             "excursion includes the contact.")
+             "excursion includes the contact." % (min(floors), max(floors)))
         emit("")
         worst = {}
         for name, scn, *_ in CASES[1:]:
@@ -244,11 +246,29 @@ def main():
                     own = " (%.1f %%)" % (100 * sr["overshoot"]) if abs(
                         sr["steady_state_error"]) > 0.05 else ""
                     settle = sr["settling_time_s"]
+                    error = sr["steady_state_error"] if abs(sr["steady_state_error"]) >= 5e-4 else 0.0
                     emit("| %s | %s | %s | %.1f | %.1f %%%s | %.1f | %+.1f %% | %.1f | %s | %d |" % (
                         name, plant, cname, 1e6 * sr["peak"], 100 * max(0.0, over), own,
-                        1e6 * sr["final"], 100 * sr["steady_state_error"],
+                        1e6 * sr["final"], 100 * error,
                         1e3 * sr["rise_time_s"], fmt(None if settle is None else 1e3 * settle, 1),
                         rep["touchdowns"]))
+        emit("")
+
+        # 4. What the stiffness costs: noise.
+        emit("## 4. Noise at rest")
+        emit("")
+        emit("The nominal plant levitated without commands (window 0.1-0.2 s of the 20 um step "
+             "scenario): rms about the mean of the current reference, the coil current and the "
+             "rotor's y. The paper's Q asks for a 5475 rad/s pole, so the decoupled loops pass "
+             "more sensor noise into the coils than the PID (86.8 Hz crossover).")
+        emit("")
+        emit("| controller | i_ref_x [mA rms] | i_x [mA rms] | y_true [um rms] |")
+        emit("|---|---|---|---|")
+        for cname, c in CONTROLLERS:
+            w = windows(r.run(CASES[0][1], c, commands=False))[0]
+            ac = lambda sig: (max(0.0, w["rms"][sig] ** 2 - w["mean"][sig] ** 2)) ** 0.5
+            emit("| %s | %.1f | %.1f | %.3f |" % (cname, 1e3 * ac("i_ref_x"), 1e3 * ac("i_x"),
+                                                   1e6 * ac("y_true")))
         emit("")
         emit("(%d runs of `ambd simulate`.)" % r.count)
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
