@@ -1,0 +1,185 @@
+// Paper A's compound harmonic-suppression controller through the real `ambd simulate`: the
+// 200 Hz results the issue asks for (every force harmonic 40 dB below PID only, within 3 dB of
+// its final level 0.5 s after switching on), PID + RC's known 1x limit, the slow-roll runout
+// calibration, and the fallback to PID when the notch phase is wrong.
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;
+};
+
+CliRun run_ambd(const std::string& args) {
+  const std::string cmd = std::string(AMBD_BINARY) + " " + args + " 2>&1";
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string repo(const std::string& relative) {
+  return (fs::path(AMBD_SOURCE_DIR) / relative).string();
+}
+
+fs::path temp_path(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "ambd_compound_cli_test";
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+nlohmann::json simulate(const std::string& scenario_path, const std::string& tag) {
+  const fs::path out = temp_path(tag + ".json");
+  const CliRun r = run_ambd("simulate " + scenario_path + " --quiet --out " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return read_json(out);
+}
+
+const char* const kOrders[] = {"1", "3", "5"};
+
+double level(const nlohmann::json& rep, const std::string& window, const std::string& signal,
+             const char* order) {
+  return rep.at("windows").at(window).at("harmonics_db").at(signal).at(order).get<double>();
+}
+
+double enable_time(const nlohmann::json& rep) {
+  for (const auto& e : rep.at("events")) {
+    if (e.at("type") == "command" && e.at("command") == "enable_compensation") {
+      return e.at("t_s").get<double>();
+    }
+  }
+  return -1.0;
+}
+
+// The convergence series "conv_NNN", in time order: (window end, level) of one harmonic.
+std::vector<std::pair<double, double>> series(const nlohmann::json& rep, const std::string& signal,
+                                              const char* order) {
+  std::vector<std::pair<double, double>> out;
+  for (const auto& [name, w] : rep.at("windows").items()) {
+    if (name.rfind("conv_", 0) != 0) continue;
+    out.emplace_back(w.at("to_s").get<double>(),
+                     w.at("harmonics_db").at(signal).at(order).get<double>());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// End of the first window after which every window's level is <= bound.
+double held_after(const std::vector<std::pair<double, double>>& s, double bound) {
+  std::size_t j = s.size();
+  while (j > 0 && s[j - 1].second <= bound) --j;
+  return j < s.size() ? s[j].first : 1e9;
+}
+
+TEST(CompoundCli, PaperA200HzForceHarmonicsFortyDbBelowPidWithinHalfASecond) {
+  const nlohmann::json rep = simulate(repo("config/scenarios/paper_a_compound_200hz.json"), "c200");
+  ASSERT_TRUE(rep.at("ok").get<bool>());
+  EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
+  const double t_on = enable_time(rep);
+  ASSERT_GT(t_on, 0.0);
+  for (const char* o : kOrders) {
+    SCOPED_TRACE(std::string("force ") + o + "x");
+    const double pid = level(rep, "pid", "f_x", o);
+    const double final_level = level(rep, "final", "f_x", o);
+    EXPECT_LT(final_level, pid - 40.0);
+    const auto s = series(rep, "f_x", o);
+    ASSERT_GT(s.size(), 10u);
+    // Within 3 dB of the final level (the series' last window), from 0.5 s after switching on.
+    EXPECT_LE(held_after(s, s.back().second + 3.0) - t_on, 0.5 + 1e-9);
+    EXPECT_LE(held_after(s, pid - 40.0) - t_on, 0.5 + 1e-9);
+  }
+  // The y axis as well: the compensation acts on the whole bearing plane.
+  for (const char* o : kOrders) {
+    EXPECT_LT(level(rep, "final", "f_y", o), level(rep, "pid", "f_y", o) - 40.0) << o;
+  }
+  // Before switching on, the PID-only levels are paper A's Fig 10(a) currents.
+  EXPECT_NEAR(level(rep, "pid", "i_x", "1"), -14.8, 0.5);
+  EXPECT_NEAR(level(rep, "pid", "i_x", "3"), -28.6, 0.5);
+  EXPECT_NEAR(level(rep, "pid", "i_x", "5"), -33.3, 0.5);
+}
+
+TEST(CompoundCli, SlowRollCalibrationReportsThePlantsRunout) {
+  const nlohmann::json rep = simulate(repo("config/scenarios/paper_a_compound_200hz.json"), "cal");
+  const nlohmann::json* table = nullptr;
+  for (const auto& e : rep.at("events")) {
+    if (e.at("type") == "runout_calibrated") table = &e.at("table");
+  }
+  ASSERT_NE(table, nullptr);
+  // config/plants/paper_a.json: 1x runout 0.20 um at phase 0 on x, y lagging by 90 deg.
+  const auto& x = table->at("per_axis").at(0).at(0);
+  const auto& y = table->at("per_axis").at(1).at(0);
+  EXPECT_EQ(x.at("order").get<int>(), 1);
+  EXPECT_NEAR(x.at("amplitude_m").get<double>(), 0.20e-6, 0.004e-6);
+  EXPECT_NEAR(x.at("phase_deg").get<double>(), 0.0, 1.0);
+  EXPECT_NEAR(y.at("amplitude_m").get<double>(), 0.20e-6, 0.004e-6);
+  EXPECT_NEAR(y.at("phase_deg").get<double>(), -90.0, 1.0);
+}
+
+TEST(CompoundCli, PidPlusRcRemovesHarmonicCurrentsButLeavesTheStiffnessForce) {
+  const nlohmann::json rep = simulate(repo("config/scenarios/paper_a_rc_200hz.json"), "rc200");
+  for (const char* o : kOrders) {
+    EXPECT_LT(level(rep, "final", "i_x", o), level(rep, "pid", "i_x", o) - 40.0) << o;
+  }
+  // k_x x(1x) remains: about 26 dB below PID only (model-check REPORT.md A4: 26.3 dB).
+  EXPECT_NEAR(level(rep, "pid", "f_x", "1") - level(rep, "final", "f_x", "1"), 26.3, 1.0);
+}
+
+TEST(CompoundCli, WrongNotchPhaseFallsBackToPidAndStaysLevitated) {
+  nlohmann::json s = read_json(repo("config/scenarios/paper_a_compound_200hz.json"));
+  s["name"] = "wrong_theta";
+  s["controller"] = repo("config/controllers/compound_paper_a.json");
+  // The paper's theta convention taken as this notch's: -55 + 180 deg.
+  s["commands"].push_back({{"t_s", 5.5}, {"command", "set_notch_theta"}, {"theta_deg", 125}});
+  const fs::path p = temp_path("wrong_theta_scenario.json");
+  std::ofstream(p) << s.dump(2);
+  const nlohmann::json rep = simulate(p.string(), "wrong_theta");
+  ASSERT_TRUE(rep.at("ok").get<bool>());
+  double fallback_t = -1.0;
+  for (const auto& e : rep.at("events")) {
+    if (e.at("type") == "fallback_to_pid") {
+      fallback_t = e.at("t_s").get<double>();
+      EXPECT_TRUE(e.at("diverged").get<bool>());
+      EXPECT_FALSE(e.at("compensating").get<bool>());
+    }
+  }
+  EXPECT_GT(fallback_t, 6.0);
+  EXPECT_LT(fallback_t, 8.0);
+  EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
+  // Back on PID: the final window shows PID-only harmonics again.
+  EXPECT_NEAR(level(rep, "final", "i_x", "1"), level(rep, "pid", "i_x", "1"), 1.0);
+}
+
+TEST(CompoundCli, CompensationCommandsNeedACompoundController) {
+  nlohmann::json s = read_json(repo("config/scenarios/paper_a_pid_200hz.json"));
+  s["commands"].push_back({{"t_s", 1.0}, {"command", "enable_compensation"}});
+  const fs::path p = temp_path("pid_with_compensation.json");
+  std::ofstream(p) << s.dump(2);
+  const CliRun r = run_ambd("simulate " + p.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("kind \"compound\""), std::string::npos) << r.output;
+}
+
+}  // namespace

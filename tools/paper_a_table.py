@@ -1,0 +1,307 @@
+#!/usr/bin/env python3
+"""Paper A's harmonic-suppression results, reproduced with `ambd simulate`.
+
+Runs the paper A scenarios of config/scenarios with the built ambd, reads their JSON reports
+and writes docs/results/paper_a.md: current and force harmonics (1x/3x/5x) beside the paper's,
+reductions against PID only, convergence times, robustness and model C. Every number in the
+tables comes from a report of this run; only the paper's own values are written here.
+
+usage: tools/paper_a_table.py [--ambd PATH] [--out docs/results/paper_a.md]
+Python 3, standard library only.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ORDERS = ("1", "3", "5")
+GOAL_DB = 40.0       # each force harmonic at least this far below PID only
+SETTLE_DB = 3.0      # "converged": the level stays within this of its final level
+DEADLINE_S = 0.5     # ... this long after compensation is switched on
+
+# Paper A (Li et al. 2024), Figs. 10-11 and Tables 2-3, in dB of an unstated reference (its
+# force axis is not in N: model-check/REPORT.md A4). Compare reductions, not levels.
+PAPER = {
+    200: {
+        "current": {
+            "sim": {"none": (-14.8, -28.6, -33.3), "rc": (-40.7, -49.8, -53.3),
+                    "proposed": (-22.1, None, None)},
+            "exp": {"none": (-16.6, -30.5, -34.5), "rc": (-42.6, -48.7, -52.3),
+                    "proposed": (-22.9, None, None)},
+        },
+        "force": {
+            "sim": {"none": (-15.9, -23.3, -29.1), "rc": (-25.4, -49.1, -48.5)},
+            "exp": {"none": (-18.2, -25.8, -30.6), "rc": (-22.8, -47.2, -50.0),
+                    "proposed": (-43.3, -46.2, -47.6)},
+        },
+    },
+    250: {
+        "force": {
+            "exp": {"none": (-16.1, -23.3, -30.0), "rc": (-23.7, -48.7, -50.7),
+                    "proposed": (-42.6, -46.1, -48.2)},
+        },
+    },
+}
+
+
+def find_ambd(explicit):
+    candidates = [explicit] if explicit else [
+        os.path.join(REPO, "build", "release", "ambd"), os.path.join(REPO, "build", "ci", "ambd")]
+    for c in candidates:
+        if c and os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    sys.exit("paper_a_table.py: no ambd binary (build it, or pass --ambd)")
+
+
+def simulate(ambd, scenario, outdir):
+    out = os.path.join(outdir, os.path.basename(scenario))
+    path = os.path.join(REPO, "config", "scenarios", scenario)
+    proc = subprocess.run([ambd, "simulate", path, "--out", out, "--quiet"],
+                          capture_output=True, text=True, cwd=REPO)
+    if proc.returncode != 0 or not os.path.exists(out):
+        sys.exit("paper_a_table.py: %s failed (%d): %s" % (scenario, proc.returncode,
+                                                          proc.stdout + proc.stderr))
+    with open(out) as f:
+        report = json.load(f)
+    if not report["ok"]:
+        sys.exit("paper_a_table.py: %s diverged: %s" % (scenario, report.get("reason")))
+    return report
+
+
+def levels(report, window, signal):
+    h = report["windows"][window]["harmonics_db"][signal]
+    return tuple(h[o] for o in ORDERS)
+
+
+def series(report, prefix="conv_"):
+    ws = [w for n, w in report["windows"].items() if n.startswith(prefix)]
+    return sorted(ws, key=lambda w: w["from_s"])
+
+
+def enable_time(report):
+    for e in report["events"]:
+        if e["type"] == "command" and e["command"] == "enable_compensation":
+            return e["t_s"]
+    return None
+
+
+def convergence(report, signal, reference):
+    """Per order: (time to stay within SETTLE_DB above the final level, time to stay at the
+    goal), both from switching compensation on to the END of the first window after which every
+    later window qualifies. The final level is the series' last window (same length)."""
+    ws = series(report)
+    t_on = enable_time(report)
+    out = []
+    for k, o in enumerate(ORDERS):
+        lev = [w["harmonics_db"][signal][o] for w in ws]
+        final = lev[-1]
+
+        def settle(ok):
+            j = len(lev)
+            while j > 0 and ok(lev[j - 1]):
+                j -= 1
+            return ws[j]["to_s"] - t_on if j < len(lev) else None
+
+        out.append((settle(lambda v: v <= final + SETTLE_DB),
+                    settle(lambda v: v <= reference[k] - GOAL_DB), final))
+    return out
+
+
+def fmt(v, digits=1):
+    return "–" if v is None else ("%.*f" % (digits, v))
+
+
+def triple(values, digits=1):
+    return " / ".join(fmt(v, digits) for v in values)
+
+
+def diff(a, b):
+    return tuple(None if (x is None or y is None) else x - y for x, y in zip(a, b))
+
+
+def sequence_table(hz, pid, rc, comp, paper_gains, lines):
+    p = PAPER[hz]
+    ref_i = levels(comp, "pid", "i_x")
+    ref_f = levels(comp, "pid", "f_x")
+    lines.append("| case | current 1x / 3x / 5x [dB re 1 A] | force 1x / 3x / 5x [dB re 1 N] |"
+                 " force below PID only [dB] |")
+    lines.append("|---|---|---|---|")
+    rows = [("PID only (`paper_a_pid_%dhz.json`, noise on)" % hz, levels(pid, "steady", "i_x"),
+             levels(pid, "steady", "f_x"), None),
+            ("PID only (`paper_a_compound_%dhz.json` before switching on)" % hz, ref_i, ref_f,
+             (0.0, 0.0, 0.0)),
+            ("PID + RC (`paper_a_rc_%dhz.json`, last 0.5 s)" % hz, levels(rc, "final", "i_x"),
+             levels(rc, "final", "f_x"), diff(levels(rc, "pid", "f_x"), levels(rc, "final", "f_x"))),
+            ("compound (`paper_a_compound_%dhz.json`, last 0.5 s)" % hz,
+             levels(comp, "final", "i_x"), levels(comp, "final", "f_x"),
+             diff(ref_f, levels(comp, "final", "f_x")))]
+    if paper_gains is not None:
+        rows.append(("compound, paper's gains (`paper_a_compound_%dhz_paper_gains.json`, 3.5-4 s"
+                     " after switching on)" % hz, levels(paper_gains, "final", "i_x"),
+                     levels(paper_gains, "final", "f_x"),
+                     diff(levels(paper_gains, "pid", "f_x"), levels(paper_gains, "final", "f_x"))))
+    for name, i, f, red in rows:
+        lines.append("| %s | %s | %s | %s |" % (name, triple(i), triple(f),
+                                               triple(red) if red else ""))
+    lines.append("")
+    lines.append("Paper A at %d Hz (its dB reference is not stated; its force reductions are the"
+                 " comparable figures):" % hz)
+    lines.append("")
+    lines.append("| paper | current 1x / 3x / 5x | force 1x / 3x / 5x | force reduction [dB] |")
+    lines.append("|---|---|---|---|")
+    for src, label in (("sim", "simulation"), ("exp", "experiment")):
+        cur = p.get("current", {}).get(src, {})
+        frc = p.get("force", {}).get(src, {})
+        if not cur and not frc:
+            continue
+        for case, cname in (("none", "no suppression"), ("rc", "repetitive control"),
+                            ("proposed", "proposed")):
+            c = cur.get(case)
+            f = frc.get(case)
+            red = diff(frc["none"], f) if (f and "none" in frc and case != "none") else None
+            if c is None and f is None:
+                continue
+            lines.append("| %s, %s | %s | %s | %s |" % (label, cname, triple(c) if c else "",
+                                                        triple(f) if f else "",
+                                                        triple(red) if red else ""))
+    lines.append("")
+
+
+def convergence_table(rows, lines):
+    lines.append("| scenario | signal | final level 1x / 3x / 5x [dB re 1 N] | below PID only [dB] |"
+                 " within %g dB of final after [s] | %g dB goal held after [s] |"
+                 % (SETTLE_DB, GOAL_DB))
+    lines.append("|---|---|---|---|---|---|")
+    for name, report, signal in rows:
+        ref = levels(report, "pid", signal)
+        conv = convergence(report, signal, ref)
+        finals = tuple(c[2] for c in conv)
+        lines.append("| `%s` | %s | %s | %s | %s | %s |" % (
+            name, signal, triple(finals), triple(diff(ref, finals)),
+            triple(tuple(c[0] for c in conv), 2), triple(tuple(c[1] for c in conv), 2)))
+    lines.append("")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ambd")
+    ap.add_argument("--out", default=os.path.join(REPO, "docs", "results", "paper_a.md"))
+    args = ap.parse_args()
+    ambd = find_ambd(args.ambd)
+    version = subprocess.run([ambd, "--version"], capture_output=True, text=True).stdout.strip()
+
+    names = ["paper_a_pid_200hz", "paper_a_pid_250hz", "paper_a_rc_200hz", "paper_a_rc_250hz",
+             "paper_a_compound_200hz", "paper_a_compound_250hz",
+             "paper_a_compound_200hz_paper_gains", "paper_a_compound_200hz_noise",
+             "paper_a_compound_200hz_plant_plus20", "paper_a_compound_200hz_kx_plus20",
+             "paper_a_compound_200hz_kx_plus20_ki_minus20", "model_c_pid_200hz",
+             "model_c_compound_200hz"]
+    with tempfile.TemporaryDirectory() as tmp:
+        r = {n: simulate(ambd, n + ".json", tmp) for n in names}
+
+    L = []
+    L.append("# Paper A: harmonic vibration suppression, reproduced")
+    L.append("")
+    L.append("Generated by `tools/paper_a_table.py` from `ambd simulate` reports (%s); do not"
+             " edit by hand. Scenarios: `config/scenarios/`, controllers: `config/controllers/`"
+             " (their `derivation` sections give every gain's reason), design notes:"
+             " `docs/controller.md` (compound controller)." % version)
+    L.append("")
+    L.append("Model A (`config/plants/paper_a.json`): the model check's reading of paper A,"
+             " unbalance 1.33 um, runout 0.20 / 0.157 / 0.090 um at 1x / 3x / 5x. Levels are"
+             " Hann-windowed FFT amplitudes in dB re 1 A and 1 N (`docs/scenario.md`); the"
+             " paper's force axis has another, unstated reference, so its reductions are the"
+             " comparable figures. Each compound scenario calibrates the 1x runout at a 2 Hz"
+             " slow roll, spins up under PID and switches compensation on from the PID steady"
+             " state at t = 6 s; the PID + RC scenarios switch on at t = 1 s.")
+    L.append("")
+    for hz in (200, 250):
+        L.append("## %d Hz: PID only, PID + repetitive control, compound" % hz)
+        L.append("")
+        sequence_table(hz, r["paper_a_pid_%dhz" % hz], r["paper_a_rc_%dhz" % hz],
+                       r["paper_a_compound_%dhz" % hz],
+                       r.get("paper_a_compound_%dhz_paper_gains" % hz), L)
+    L.append("## Convergence after switching compensation on")
+    L.append("")
+    L.append("Levels in back-to-back windows of 0.05 s (0.1 s with noise) from the switch-on;"
+             " a time is the end of the first window after which every later window qualifies"
+             " (so it is late by up to one window). \"Final\" is the series' last window. Goal:"
+             " every force harmonic %g dB below PID only and within %g dB of its final level"
+             " %g s after switching on." % (GOAL_DB, SETTLE_DB, DEADLINE_S))
+    L.append("")
+    convergence_table([("paper_a_rc_200hz", r["paper_a_rc_200hz"], "f_x"),
+                       ("paper_a_rc_250hz", r["paper_a_rc_250hz"], "f_x"),
+                       ("paper_a_compound_200hz", r["paper_a_compound_200hz"], "f_x"),
+                       ("paper_a_compound_250hz", r["paper_a_compound_250hz"], "f_x"),
+                       ("paper_a_compound_200hz_paper_gains",
+                        r["paper_a_compound_200hz_paper_gains"], "f_x")], L)
+    L.append("## Robustness (200 Hz)")
+    L.append("")
+    L.append("Sensor noise on (0.05 um, 2 mA rms, white): the harmonic levels of short windows are"
+             " set by the noise (about -10 dB re 1 N at 3x and 5x in 0.1 s windows under PID),"
+             " so the final levels are read over the last 1 s, and the PID-only reference over"
+             " the 1 s before switching on. Plant stiffnesses off: the controller keeps its"
+             " design values (`design_plant`), the plant is overridden.")
+    L.append("")
+    L.append("| scenario | PID only force 1x / 3x / 5x | compound force 1x / 3x / 5x |"
+             " below PID only [dB] | within %g dB of final after [s] |" % SETTLE_DB)
+    L.append("|---|---|---|---|---|")
+    for name in ("paper_a_compound_200hz", "paper_a_compound_200hz_noise",
+                 "paper_a_compound_200hz_plant_plus20", "paper_a_compound_200hz_kx_plus20",
+                 "paper_a_compound_200hz_kx_plus20_ki_minus20"):
+        rep = r[name]
+        ref = levels(rep, "pid", "f_x")
+        fin = levels(rep, "final", "f_x")
+        conv = "(noise-limited windows)" if name.endswith("noise") else triple(
+            tuple(c[0] for c in convergence(rep, "f_x", ref)), 2)
+        L.append("| `%s` | %s | %s | %s | %s |" % (name, triple(ref), triple(fin),
+                                                  triple(diff(ref, fin)), conv))
+    L.append("")
+    L.append("With k_x and k_i both 20 % off their ratio is unchanged and so is the stiffness"
+             " compensation. With the ratio off by rho = (k_x/k_i)_plant / (k_x/k_i)_design the"
+             " compensation leaves (1 - 1/rho) of the displacement-stiffness force: rho = 1.2"
+             " (k_x +20 %) leaves 1/6 of k_x x(1x), about 40 dB below PID only; rho = 1.5 (k_x"
+             " +20 %, k_i -20 %) leaves 1/3, about 31 dB. No controller that knows only the"
+             " design values can do better: the synchronous force is not measured.")
+    L.append("")
+    L.append("## Model C (4-DOF rotor, two bearing planes), 200 Hz")
+    L.append("")
+    mc = r["model_c_compound_200hz"]
+    mp = r["model_c_pid_200hz"]
+    L.append("| axis | PID only force (`model_c_pid_200hz.json`) | PID only force (before switching"
+             " on) | compound force, last 0.5 s | below PID only [dB] | within %g dB of final"
+             " after [s] |" % SETTLE_DB)
+    L.append("|---|---|---|---|---|---|")
+    for ax in ("xA", "yA", "xB", "yB"):
+        sig = "f_" + ax
+        ref = levels(mc, "pid", sig)
+        fin = levels(mc, "final", sig)
+        conv = convergence(mc, sig, ref)
+        L.append("| %s | %s | %s | %s | %s | %s |" % (
+            ax, triple(levels(mp, "spinning_200hz", sig)), triple(ref), triple(fin),
+            triple(diff(ref, fin)), triple(tuple(c[0] for c in conv), 2)))
+    L.append("")
+    cal = [e for e in r["paper_a_compound_200hz"]["events"] if e["type"] == "runout_calibrated"]
+    if cal:
+        t = cal[0]["table"]
+        L.append("## Runout calibration (slow roll at 2 Hz, `paper_a_compound_200hz.json`)")
+        L.append("")
+        L.append("| axis | measured 1x runout | plant |")
+        L.append("|---|---|---|")
+        truth = {"x": "0.200 um at 0 deg", "y": "0.200 um at -90 deg"}
+        for ax, lst in zip(t["axes"], t["per_axis"]):
+            h = lst[0]
+            L.append("| %s | %.4f um at %.2f deg | %s |" % (ax, h["amplitude_m"] * 1e6,
+                                                           h["phase_deg"], truth.get(ax, "")))
+        L.append("")
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(args.out, "w") as f:
+        f.write("\n".join(L))
+    print("wrote", args.out)
+
+
+if __name__ == "__main__":
+    main()
