@@ -208,8 +208,10 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
   }
 
   p.monitor.dt_s = dt_s;
-  p.monitor.drift_floor_per_s = 1e-6;
-  p.monitor.amplitude_limit = 100e-6;
+  // A saturated limit cycle holds the estimate still (no drift growth): the amplitude trip
+  // catches it. 10 um is 7x paper A's unbalance response and 4 % of its clearance.
+  p.monitor.drift_floor_per_s = 2e-6;
+  p.monitor.amplitude_limit = 10e-6;
   if (auto m = section.optional_object("divergence_monitor")) {
     p.monitor.window_s = m->number("window_s", p.monitor.window_s, kPositive);
     p.monitor.growing_windows = static_cast<std::size_t>(
