@@ -211,6 +211,9 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   }
   const bool active = compensating_ && !suspended_;
 
+  // e^{j angle}: one sin/cos for the runout table and every RC.
+  const std::complex<double> rotor =
+      std::isfinite(angle) ? std::polar(1.0, angle) : std::complex<double>(1.0, 0.0);
   last_raw_ = measurement;
   raw_history_[history_next_] = measurement.displacement_m;
   ref_history_[history_next_] = position_ref_m;
@@ -221,7 +224,7 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
     estimator_.step(angle, measurement.displacement_m, d);
   } else if (active && parts.runout && table_.valid()) {
     AxisArray r;
-    table_.evaluate(angle, r);
+    table_.evaluate(rotor, r);
     for (std::size_t a = 0; a < n; ++a) d[a] -= r[a];
   }
 
@@ -255,8 +258,12 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   if (active && parts.gcm && params_.gcm_feedforward) {
     // 1 / G_w(j Omega) = (1 + j Omega / w_a) e^{+j Omega T_d}, on each plane's forward phasor.
     const double wa = params_.amplifier_bandwidth_rad_s;
-    const std::complex<double> inverse = std::complex<double>(1.0, wa > 0.0 ? omega / wa : 0.0) *
-                                         std::polar(1.0, omega * params_.current_loop_delay_s);
+    if (omega != ff_omega_) {  // the inverse changes only with the speed
+      ff_omega_ = omega;
+      ff_inverse_ = std::complex<double>(1.0, wa > 0.0 ? omega / wa : 0.0) *
+                    std::polar(1.0, omega * params_.current_loop_delay_s);
+    }
+    const std::complex<double> inverse = ff_inverse_;
     for (std::size_t p = 0; p < planes(); ++p) {
       const std::size_t ax = 2 * p;
       const std::complex<double> ff =
@@ -290,7 +297,7 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
         rcs_[a].start();
         (void)rcs_[a].set_forgetting_1x(parts.anf ? params_.rc_forgetting_1x : 1.0);
       }
-      u[a] += rcs_[a].step(angle, speed_hz, error, ramp);
+      u[a] += rcs_[a].step(angle, speed_hz, error, ramp, rotor);
     }
     if (run) {
       if (!rc_started_) rc_ramp_count_ = 0;

@@ -50,6 +50,7 @@
 // Real-time: step() and every command are noexcept and do not allocate. Nothing non-finite
 // leaves: each part rejects non-finite input, and the sum is clamped to the PID's limit.
 #include <array>
+#include <complex>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -186,6 +187,8 @@ class CompoundController final : public Controller, public CompensationControl {
   bool fell_back_ = false;
   AxisArray last_command_A_{};
   AxisArray target_A_{};
+  double ff_omega_ = 0.0;  // the speed ff_inverse_ is for
+  std::complex<double> ff_inverse_{1.0, 0.0};
   // The last samples as the PID alone would see them, for the bumpless hand-over.
   static constexpr std::size_t kHistory = 3;
   Measurement last_raw_{};

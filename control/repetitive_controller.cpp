@@ -168,7 +168,7 @@ void RepetitiveController::track_revolution(double advance_rad, double speed_hz)
 }
 
 double RepetitiveController::step(double angle_rad, double speed_hz, double error_A,
-                                  double input_scale) noexcept {
+                                  double input_scale, std::complex<double> rotor) noexcept {
   if (!std::isfinite(angle_rad) || !std::isfinite(speed_hz) || !std::isfinite(error_A) ||
       !std::isfinite(input_scale)) {
     ++rejected_;
@@ -199,12 +199,8 @@ double RepetitiveController::step(double angle_rad, double speed_hz, double erro
   // The memory's DC tooth (and, with exclude_1x, its 1x tooth): the content the last
   // revolution left has its angular mean (and 1x component) removed as it is read back (see the
   // header comment), so DC and slow drifts never accumulate (and 1x is not modelled).
-  std::complex<double> rotor(0.0, 0.0);
   double removed = memory_mean_;
-  if (exclude_1x_) {
-    rotor = std::complex<double>(std::cos(angle_rad), std::sin(angle_rad));
-    removed += removal_1x_ * (memory_1x_ * rotor).real();
-  }
+  if (exclude_1x_) removed += removal_1x_ * (memory_1x_ * rotor).real();
   const double v = memory_.accumulate(angle_rad, e - params_.forgetting * removed);
   if (advance > 0.0) {
     mean_sum_ += v * advance;

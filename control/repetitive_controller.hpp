@@ -107,7 +107,13 @@ class RepetitiveController {
   /// measured speed (>= 0), error_A = measured current - current target. Returns u [A].
   /// input_scale multiplies what enters the memory (after the input filter): a soft start
   /// ramps it from 0 to 1 (see the header comment on starting).
-  double step(double angle_rad, double speed_hz, double error_A, double input_scale = 1.0) noexcept;
+  double step(double angle_rad, double speed_hz, double error_A,
+              double input_scale = 1.0) noexcept {
+    return step(angle_rad, speed_hz, error_A, input_scale, std::polar(1.0, angle_rad));
+  }
+  /// The same with e^{j angle} given (several RCs on one rotor share one sin/cos).
+  double step(double angle_rad, double speed_hz, double error_A, double input_scale,
+              std::complex<double> rotor_phasor) noexcept;
 
   /// Real-time safe: memory and filters to zero, output zero.
   void reset() noexcept;

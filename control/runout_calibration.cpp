@@ -75,10 +75,22 @@ double RunoutTable::sine_phase_rad(std::size_t axis, std::size_t i) const noexce
 }
 
 void RunoutTable::evaluate(double angle_rad, AxisArray& out) const noexcept {
+  if (!std::isfinite(angle_rad)) {
+    out.fill(0.0);
+    return;
+  }
+  evaluate(std::complex<double>(std::cos(angle_rad), std::sin(angle_rad)), out);
+}
+
+void RunoutTable::evaluate(std::complex<double> rotor_phasor, AxisArray& out) const noexcept {
   out.fill(0.0);
-  if (order_count_ == 0 || !std::isfinite(angle_rad)) return;
+  if (order_count_ == 0 || !finite(rotor_phasor)) return;
   std::array<std::complex<double>, kMaxRunoutOrder + 1> p;
-  rotor_powers(angle_rad, max_order_of(*this), p);
+  p[0] = 1.0;
+  const int max_order = max_order_of(*this);
+  for (int h = 1; h <= max_order; ++h) {
+    p[static_cast<std::size_t>(h)] = p[static_cast<std::size_t>(h - 1)] * rotor_phasor;
+  }
   for (std::size_t a = 0; a < axes_; ++a) {
     double r = 0.0;
     for (std::size_t i = 0; i < order_count_; ++i) {

@@ -83,6 +83,8 @@ class RunoutTable {
   /// Real-time safe: the runout of every axis at rotor angle phi, into out (entries past axes()
   /// zero). One sin/cos per call whatever the orders.
   void evaluate(double angle_rad, AxisArray& out) const noexcept;
+  /// The same from rotor_phasor = e^{j angle} (no sin/cos at all).
+  void evaluate(std::complex<double> rotor_phasor, AxisArray& out) const noexcept;
 
  private:
   std::size_t axes_ = 0;

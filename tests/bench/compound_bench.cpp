@@ -41,6 +41,10 @@ CompoundControllerParams four_axis_params() {
   p.bearing_mix_other = 0.5 * (1.0 - 0.123 / 0.168);
   p.monitor.amplitude_limit = 1e-3;
   p.rc_delay_s = 0.0;
+  p.rc_forgetting_1x = 0.99;
+  // The measured signals are not a closed loop (the current does not follow the command), so
+  // the notch may drift: keep compensating, the cost of the compensating step is what counts.
+  p.fallback_on_divergence = false;
   return p;
 }
 
@@ -74,6 +78,7 @@ void BM_CompoundControllerStep4Axes(benchmark::State& state) {
     benchmark::DoNotOptimize(out);
     k = k + 1 == kSamples ? 0 : k + 1;
   }
+  if (!c.compensating()) state.SkipWithError("dropped to PID during the run");
 }
 BENCHMARK(BM_CompoundControllerStep4Axes);
 
