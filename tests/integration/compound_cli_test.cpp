@@ -172,6 +172,33 @@ TEST(CompoundCli, WrongNotchPhaseFallsBackToPidAndStaysLevitated) {
   EXPECT_NEAR(level(rep, "final", "i_x", "1"), level(rep, "pid", "i_x", "1"), 1.0);
 }
 
+// The notch and the RC both model 1x; with a_f close to 1 on the RC's 1x tooth the loop has a
+// slowly growing 1x mode at low speed (about 2.6 dB/s at 50 Hz with this controller). The RC's
+// own 1x forgetting (rc_forgetting_1x) is what keeps 50 Hz stable: the 1x force must not grow.
+TEST(CompoundCli, LowSpeedOneXModeDoesNotGrow) {
+  nlohmann::json s = read_json(repo("config/scenarios/paper_a_compound_200hz.json"));
+  s["name"] = "compound_50hz";
+  s["controller"] = repo("config/controllers/compound_paper_a.json");
+  s["speed_profile"] = {
+      {{"t_s", 0}, {"hz", 2}}, {{"t_s", 4.0}, {"hz", 2}}, {{"t_s", 5.0}, {"hz", 50}}};
+  // REPORT.md A5: the notch phase for PID + notch at 50 Hz.
+  s["commands"].push_back({{"t_s", 5.5}, {"command", "set_notch_theta"}, {"theta_deg", -140}});
+  s["duration_s"] = 10.0;
+  s["windows"] = {{{"name", "pid"}, {"from_s", 5.0}, {"to_s", 6.0}, {"harmonics", {1}}},
+                  {{"name", "early"}, {"from_s", 7.0}, {"to_s", 8.0}, {"harmonics", {1}}},
+                  {{"name", "late"}, {"from_s", 9.0}, {"to_s", 10.0}, {"harmonics", {1}}}};
+  s.erase("window_series");
+  const fs::path p = temp_path("compound_50hz_scenario.json");
+  std::ofstream(p) << s.dump(2);
+  const nlohmann::json rep = simulate(p.string(), "compound_50hz");
+  ASSERT_TRUE(rep.at("ok").get<bool>());
+  for (const auto& e : rep.at("events")) EXPECT_NE(e.at("type"), "fallback_to_pid");
+  const double early = level(rep, "early", "f_x", "1");
+  const double late = level(rep, "late", "f_x", "1");
+  EXPECT_LE(late, early + 0.5);
+  EXPECT_LT(late, level(rep, "pid", "f_x", "1") - 40.0);
+}
+
 TEST(CompoundCli, CompensationCommandsNeedACompoundController) {
   nlohmann::json s = read_json(repo("config/scenarios/paper_a_pid_200hz.json"));
   s["commands"].push_back({{"t_s", 1.0}, {"command", "enable_compensation"}});
