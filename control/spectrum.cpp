@@ -42,15 +42,35 @@ std::vector<std::complex<double>> windowed_half_spectrum(std::span<const double>
   return spectrum;
 }
 
-/// The window's response sum_n w[n] e^{+j 2 pi delta n / n_total} to a tone delta bins above
-/// the bin read: X_b = (A/2) e^{j phi} * this, plus leakage from elsewhere.
-std::complex<double> window_response(const std::vector<double>& window, double delta) {
-  const double step = 2.0 * std::numbers::pi * delta / static_cast<double>(window.size());
-  std::complex<double> sum = 0.0;
-  for (std::size_t n = 0; n < window.size(); ++n) {
-    sum += window[n] * std::polar(1.0, step * static_cast<double>(n));
+/// D(x) = sum_{n<n_total} e^{+j 2 pi x n / n_total} in closed form (the Dirichlet kernel),
+/// for |x| < n_total: e^{j pi x (n_total - 1) / n_total} sin(pi x) / sin(pi x / n_total).
+std::complex<double> dirichlet(double x, std::size_t n_total) {
+  const double n = static_cast<double>(n_total);
+  if (x == 0.0) return n;
+  const double magnitude = std::sin(std::numbers::pi * x) / std::sin(std::numbers::pi * x / n);
+  return std::polar(magnitude, std::numbers::pi * x * (n - 1.0) / n);
+}
+
+/// The periodic Hann window's response sum_n w[n] e^{+j 2 pi delta n / n_total} to a tone
+/// delta bins above the bin read: X_b = (A/2) e^{j phi} * this, plus leakage from elsewhere.
+/// With w[n] = 1/2 - (e^{j 2 pi n / N} + e^{-j 2 pi n / N}) / 4 it is three Dirichlet kernels
+/// (O(1) instead of a sum over the window; |delta| <= 1/2, so no kernel is at its pole).
+std::complex<double> window_response(std::size_t n_total, double delta) {
+  return 0.5 * dirichlet(delta, n_total) -
+         0.25 * (dirichlet(delta + 1.0, n_total) + dirichlet(delta - 1.0, n_total));
+}
+
+/// e^{-j 2 pi m / n}, m = 0 .. n - 1: the DFT's twiddle factors, which also give the periodic
+/// Hann window (w[m] = (1 - Re) / 2). Cached per thread for the last length: a report reads
+/// every signal of a window at one length, so the table is computed once per window.
+const std::vector<std::complex<double>>& twiddles(std::size_t n) {
+  thread_local std::vector<std::complex<double>> table;
+  if (table.size() != n) {
+    table.resize(n);
+    const double step = -2.0 * std::numbers::pi / static_cast<double>(n);
+    for (std::size_t m = 0; m < n; ++m) table[m] = std::polar(1.0, step * static_cast<double>(m));
   }
-  return sum;
+  return table;
 }
 
 bool positive_finite(double v) {
@@ -162,10 +182,15 @@ HarmonicAmplitudes harmonics(std::span<const double> signal, double sample_rate_
   out.revolutions = chosen.revolutions;
   out.samples_used = used;
 
+  // Only a few bins are read: the DFT at those bins directly, O(used) each, is cheaper than
+  // the whole FFT and does not depend on the length's prime factors.
   const std::span<const double> window_samples = signal.last(used);
-  const std::vector<double> window = hann_window(used);
-  const std::vector<std::complex<double>> spectrum =
-      windowed_half_spectrum(window_samples, window, mean_of(window_samples));
+  const std::vector<std::complex<double>>& twiddle = twiddles(used);
+  const double mean = mean_of(window_samples);
+  std::vector<double> windowed(used);
+  for (std::size_t n = 0; n < used; ++n) {
+    windowed[n] = 0.5 * (1.0 - twiddle[n].real()) * (window_samples[n] - mean);
+  }
 
   for (HarmonicComponent& c : out.components) {
     if (c.order <= 0 || !(c.frequency_hz < 0.5 * sample_rate_hz)) continue;
@@ -174,7 +199,17 @@ HarmonicAmplitudes harmonics(std::span<const double> signal, double sample_rate_
     const auto b = static_cast<std::size_t>(bin);
     if (2 * b >= used) continue;  // the Nyquist bin has no single-sided reading
     c.bin_offset = exact_bin - bin;
-    const std::complex<double> line = 2.0 * spectrum[b] / window_response(window, c.bin_offset);
+    double re = 0.0;
+    double im = 0.0;
+    std::size_t index = 0;  // b n mod used
+    for (std::size_t n = 0; n < used; ++n) {
+      re += windowed[n] * twiddle[index].real();
+      im += windowed[n] * twiddle[index].imag();
+      index += b;
+      index = index >= used ? index - used : index;
+    }
+    const std::complex<double> line =
+        2.0 * std::complex<double>(re, im) / window_response(used, c.bin_offset);
     c.amplitude = std::abs(line);
     c.phase_rad = std::arg(line);
   }

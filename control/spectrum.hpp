@@ -1,7 +1,7 @@
 #pragma once
 // Amplitude spectra and rotor-harmonic levels of a recorded window (analysis-time: these
 // allocate; run them off the control loop). The FFT is Eigen's unsupported FFT module with
-// its default kissfft backend.
+// its default kissfft backend; harmonics() evaluates the DFT only at the bins it reads.
 #include <cstddef>
 #include <span>
 #include <vector>
@@ -79,7 +79,13 @@ struct HarmonicAmplitudes {
 /// 19 997 takes over a second, a 61-smooth one milliseconds): M has no prime factor above 61,
 /// or M times that factor is below 2^22 (so short windows always get every revolution). The
 /// search gives up at 90 % of the revolutions the record holds and takes the smoothest
-/// length seen; fewer revolutions only widen the bins, they do not bias the reading.
+/// length seen; fewer revolutions only widen the bins, they do not bias the reading. (The
+/// bins are now read by a direct DFT, O(M) per order, which does not need a smooth M; the
+/// rule stays so that the analysed window, and with it every reported level, is unchanged
+/// and matches amplitude_spectrum() of the same samples.)
+///
+/// Cost: one pass over the window per order, plus a twiddle table of M entries computed
+/// once per thread for each new M (consecutive calls with one M share it).
 ///
 /// Speed: rotor_hz is the caller's MEAN speed over the window. If the speed drifted by a
 /// fraction r during it, harmonic k sweeps over s = k n_rev r bins and reads low: a linear
