@@ -4,12 +4,16 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Core>
+
 namespace ambd::plant {
 
 /// Angle in [0, 2 pi), integrated from the imposed speed. The once-per-rev mark sits at
 /// angle 0: passing it (either direction) latches a flag that take_once_per_rev() reads and
 /// clears, so a sampler sees the mark exactly once even if it samples less often than the
-/// plant advances.
+/// plant advances. It also keeps the angle's phasor (cos, sin) by rotating it each step,
+/// re-anchored on the angle every kPhasorResyncSteps steps, so the plant's unbalance and
+/// runout need no trigonometry per period.
 class RotorKinematics {
  public:
   /// Real-time safe. Sets the speed for what follows; a non-finite speed is taken as 0.
@@ -22,6 +26,9 @@ class RotorKinematics {
   [[nodiscard]] double omega_rad_s() const noexcept { return omega_rad_s_; }
   /// In [0, 2 pi).
   [[nodiscard]] double angle_rad() const noexcept { return angle_rad_; }
+  /// (cos, sin) of angle_rad(), to within a few 1e-14 (the rounding of at most
+  /// kPhasorResyncSteps rotations).
+  [[nodiscard]] const Eigen::Vector2d& phasor() const noexcept { return phasor_; }
 
   /// Real-time safe. The angle tau_s later at the present speed, not wrapped: for evaluating
   /// the ODE at integrator stages inside a step (speed is held over a step).
@@ -38,6 +45,18 @@ class RotorKinematics {
     if (a < 0.0) a += kTwoPi;
     if (!(a < kTwoPi)) a = 0.0;  // fmod + 2 pi can round up to exactly 2 pi
     angle_rad_ = a;
+    if (++steps_since_resync_ >= kPhasorResyncSteps) {
+      steps_since_resync_ = 0;
+      phasor_ = Eigen::Vector2d(std::cos(a), std::sin(a));
+      return;
+    }
+    const double turn_rad = omega_rad_s_ * dt_s;
+    if (turn_rad != turn_rad_) {  // the speed or the period changed
+      turn_rad_ = turn_rad;
+      turn_ = Eigen::Vector2d(std::cos(turn_rad), std::sin(turn_rad));
+    }
+    phasor_ = Eigen::Vector2d(phasor_.x() * turn_.x() - phasor_.y() * turn_.y(),
+                              phasor_.y() * turn_.x() + phasor_.x() * turn_.y());
   }
 
   /// Real-time safe. True once after the mark passed since the last call.
@@ -50,7 +69,13 @@ class RotorKinematics {
  private:
   double speed_hz_ = 0.0;
   double omega_rad_s_ = 0.0;
+  static constexpr int kPhasorResyncSteps = 64;
+
   double angle_rad_ = 0.0;
+  Eigen::Vector2d phasor_{1.0, 0.0};
+  double turn_rad_ = 0.0;  ///< the last step's turn, and its phasor
+  Eigen::Vector2d turn_{1.0, 0.0};
+  int steps_since_resync_ = 0;
   bool once_per_rev_ = false;
 };
 

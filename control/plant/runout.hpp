@@ -31,6 +31,9 @@ class Runout {
 
   /// Real-time safe. Runout (x, y) [m] at rotor angle angle_rad.
   [[nodiscard]] Eigen::Vector2d at(double angle_rad) const noexcept;
+  /// Real-time safe. The same from the angle's phasor (cos angle, sin angle), without
+  /// trigonometry.
+  [[nodiscard]] Eigen::Vector2d at(const Eigen::Vector2d& angle_phasor) const noexcept;
 
   [[nodiscard]] std::span<const RunoutHarmonic> harmonics() const noexcept {
     return {harmonics_.data(), count_};
@@ -40,6 +43,10 @@ class Runout {
   std::array<RunoutHarmonic, kMaxRunoutHarmonics> harmonics_{};
   std::array<double, kMaxRunoutHarmonics> cos_phase_{};  ///< cos(theta_k), sin(theta_k):
   std::array<double, kMaxRunoutHarmonics> sin_phase_{};  ///< at() needs no trig per harmonic
+  /// e^{i k angle} is the previous harmonic's power times e^{i step angle} (k = 1, 3, 5:
+  /// steps 1, 2, 2), restarting from 1 where the orders do not ascend.
+  std::array<unsigned, kMaxRunoutHarmonics> step_{};
+  std::array<bool, kMaxRunoutHarmonics> restart_{};
   std::size_t count_ = 0;
 };
 

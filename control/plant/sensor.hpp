@@ -2,11 +2,12 @@
 // The displacement probes and current sensors of one bearing plane, as the rig's ADC reads
 // them: the true value plus runout (displacement only) plus white Gaussian noise from a
 // seeded generator, so a run is reproducible bit for bit with the same seed.
+#include <cmath>
 #include <cstdint>
-#include <random>
 
 #include <Eigen/Core>
 
+#include "control/plant/normal_generator.hpp"
 #include "control/plant/runout.hpp"
 
 namespace ambd::plant {
@@ -17,28 +18,40 @@ struct SensorNoiseParams {
 };
 
 /// One plane: an x and a y displacement channel and an x and a y current channel. Each call
-/// draws fresh noise; the draw order (x then y) is part of the reproducibility contract.
-/// Determinism holds for one standard library (std::normal_distribution is not specified
-/// bit for bit across implementations); the generator is std::mt19937_64, which is.
+/// draws fresh noise (a channel pair with zero rms draws none); the draw order (x then y) is
+/// part of the reproducibility contract.
+/// The deviates come from NormalGenerator (ziggurat on std::mt19937_64), whose sequence
+/// does not depend on the standard library.
 class Sensor {
  public:
   Sensor(const Runout& runout, const SensorNoiseParams& noise, std::uint64_t seed)
-      : runout_(runout), noise_(noise), rng_(seed) {}
+      : runout_(runout), noise_(noise), gauss_(seed) {}
 
   /// Real-time safe. Sensed displacement x_s = x + runout(angle) + noise [m].
   [[nodiscard]] Eigen::Vector2d displacement_m(const Eigen::Vector2d& true_m,
                                                double angle_rad) noexcept {
-    Eigen::Vector2d s = true_m + runout_.at(angle_rad);
-    s.x() += noise_.displacement_rms_m * gauss_(rng_);
-    s.y() += noise_.displacement_rms_m * gauss_(rng_);
+    return displacement_m(true_m, Eigen::Vector2d(std::cos(angle_rad), std::sin(angle_rad)));
+  }
+
+  /// Real-time safe. The same from the angle's phasor (cos angle, sin angle), e.g. from
+  /// RotorKinematics::phasor(), without trigonometry.
+  [[nodiscard]] Eigen::Vector2d displacement_m(const Eigen::Vector2d& true_m,
+                                               const Eigen::Vector2d& angle_phasor) noexcept {
+    Eigen::Vector2d s = true_m + runout_.at(angle_phasor);
+    if (noise_.displacement_rms_m != 0.0) {
+      s.x() += noise_.displacement_rms_m * gauss_();
+      s.y() += noise_.displacement_rms_m * gauss_();
+    }
     return s;
   }
 
   /// Real-time safe. Measured coil currents i + noise [A].
   [[nodiscard]] Eigen::Vector2d current_A(const Eigen::Vector2d& true_A) noexcept {
     Eigen::Vector2d s = true_A;
-    s.x() += noise_.current_rms_A * gauss_(rng_);
-    s.y() += noise_.current_rms_A * gauss_(rng_);
+    if (noise_.current_rms_A != 0.0) {
+      s.x() += noise_.current_rms_A * gauss_();
+      s.y() += noise_.current_rms_A * gauss_();
+    }
     return s;
   }
 
@@ -48,8 +61,7 @@ class Sensor {
  private:
   Runout runout_;
   SensorNoiseParams noise_;
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> gauss_{0.0, 1.0};
+  NormalGenerator gauss_;
 };
 
 /// A second, independent seed derived from seed (splitmix64), for a plant's further planes.

@@ -18,16 +18,28 @@ class StagePhasors {
  public:
   /// Real-time safe. Prepares the table for one step (sub_steps <= kMaxSubSteps).
   void prepare(double angle0_rad, double omega_rad_s, double h_s, int sub_steps) noexcept {
+    prepare(Eigen::Vector2d(std::cos(angle0_rad), std::sin(angle0_rad)), omega_rad_s, h_s,
+            sub_steps);
+  }
+
+  /// Real-time safe. The same from the start angle's phasor (cos, sin); the half-sub-step
+  /// turn is recomputed only when the speed or the sub-step changes.
+  void prepare(const Eigen::Vector2d& phasor0, double omega_rad_s, double h_s,
+               int sub_steps) noexcept {
     inv_half_h_ = 2.0 / h_s;
     count_ = 2 * (sub_steps < kMaxSubSteps ? sub_steps : kMaxSubSteps) + 1;
-    const double rot_c = std::cos(omega_rad_s * 0.5 * h_s);
-    const double rot_s = std::sin(omega_rad_s * 0.5 * h_s);
-    double c = std::cos(angle0_rad);
-    double s = std::sin(angle0_rad);
+    const double half_turn_rad = omega_rad_s * 0.5 * h_s;
+    if (half_turn_rad != half_turn_rad_) {
+      half_turn_rad_ = half_turn_rad;
+      rot_c_ = std::cos(half_turn_rad);
+      rot_s_ = std::sin(half_turn_rad);
+    }
+    double c = phasor0.x();
+    double s = phasor0.y();
     for (int k = 0; k < count_; ++k) {
-      table_[k] = Eigen::Vector2d(c, s);
-      const double next_c = c * rot_c - s * rot_s;
-      s = s * rot_c + c * rot_s;
+      table_[static_cast<std::size_t>(k)] = Eigen::Vector2d(c, s);
+      const double next_c = c * rot_c_ - s * rot_s_;
+      s = s * rot_c_ + c * rot_s_;
       c = next_c;
     }
   }
@@ -46,6 +58,9 @@ class StagePhasors {
   std::array<Eigen::Vector2d, 2 * kMaxSubSteps + 1> table_{};
   double inv_half_h_ = 1.0;
   int count_ = 1;
+  double half_turn_rad_ = 0.0;  ///< the last prepare()'s half-sub-step turn, and its phasor
+  double rot_c_ = 1.0;
+  double rot_s_ = 0.0;
 };
 
 }  // namespace ambd::plant
