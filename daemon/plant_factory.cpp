@@ -95,7 +95,7 @@ Placement read_initial(ObjectReader& plant_section, bool with_slopes) {
 }
 
 // Reads params, overrides and disturbances into one set; the plant section keeps its keys
-// "initial" and "sub_steps" for the caller.
+// "initial", "sub_steps" and "integration" for the caller.
 PlantParamSet read_params(ObjectReader& plant_section, ObjectReader* disturbances, char model,
                           const std::vector<ParamSpec>& specs, bool with_couple) {
   const std::string path =
@@ -139,6 +139,14 @@ int read_sub_steps(ObjectReader& plant_section, double control_period_s) {
       "sub_steps", plant::default_sub_steps(control_period_s), 1, plant::kMaxSubSteps));
 }
 
+// Models A and C: "exact" (the default: exact steps away from the ring) or "rk4".
+plant::Integration read_integration(ObjectReader& plant_section) {
+  const std::string method = plant_section.string("integration", "exact");
+  if (method == "exact") return plant::Integration::kExactAwayFromRing;
+  if (method == "rk4") return plant::Integration::kRk4Only;
+  plant_section.fail("integration", "must be \"exact\" or \"rk4\"");
+}
+
 template <class MakePlant>
 auto construct(ObjectReader& plant_section, MakePlant&& make) {
   try {
@@ -164,6 +172,7 @@ std::unique_ptr<plant::Plant> make_model_a(ObjectReader& plant_section, ObjectRe
   p.runout = s.runout;
   p.noise = noise_of(s);
   p.sub_steps = read_sub_steps(plant_section, control_period_s);
+  p.integration = read_integration(plant_section);
   const Placement at = read_initial(plant_section, false);
   if (!at.on_touchdown && std::hypot(at.x_m, at.y_m) > p.touchdown.clearance_m) {
     plant_section.fail("initial", "the rotor must start within the touchdown clearance (" +
@@ -265,6 +274,7 @@ std::unique_ptr<plant::Plant> make_model_c(ObjectReader& plant_section, ObjectRe
   p.runout = s.runout;
   p.noise = noise_of(s);
   p.sub_steps = read_sub_steps(plant_section, control_period_s);
+  p.integration = read_integration(plant_section);
   const Placement at = read_initial(plant_section, true);
   if (!at.on_touchdown) {
     for (double z : {p.touchdown_offset_m, -p.touchdown_offset_m}) {

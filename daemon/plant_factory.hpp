@@ -20,7 +20,10 @@ namespace ambd::daemon {
 ///    "initial": {"on_touchdown": true} | {"x_m": .., "y_m": ..}   (optional; model C also
 ///               "slope_x_rad", "slope_y_rad"; default: resting on the touchdown ring),
 ///    "sub_steps": n                            (optional; RK4 sub-steps per control period,
-///                                               default plant::default_sub_steps())}
+///                                               default plant::default_sub_steps()),
+///    "integration": "exact" | "rk4"            (optional, models A and C; default "exact":
+///                                               exact steps away from the ring, see
+///                                               plant::Integration)}
 /// disturbances_section (may be null: the params file's values stand):
 ///   {"unbalance": {"eccentricity_m", "phase_deg"}, "runout": [{"order", "amplitude_m",
 ///    "phase_deg"}], "noise": {"rms_m", "current_rms_A"}}, see apply_disturbances().

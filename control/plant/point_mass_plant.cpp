@@ -1,7 +1,10 @@
 #include "control/plant/point_mass_plant.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
+
+#include "control/plant/ring_margin.hpp"
 
 namespace ambd::plant {
 namespace {
@@ -31,6 +34,29 @@ const PointMassParams& checked(const PointMassParams& p) {
   return p;
 }
 
+using ExactStep = ExactLinearStep<PointMassPlant::kStates, 3>;
+
+/// The equations off the ring, for ExactLinearStep; the same terms as advance_state()'s ODE.
+ExactStep::Model free_dynamics(const PointMassParams& p, const Unbalance& unbalance) {
+  ExactStep::Model m;
+  const double inv_mass = 1.0 / p.mass_kg;
+  const double inv_tau = 1.0 / p.amplifier.time_constant_s;
+  for (int a = 0; a < 2; ++a) {
+    m.a0(a, 2 + a) = 1.0;
+    m.a0(2 + a, a) = p.k_x_N_m * inv_mass;
+    m.a0(2 + a, 4 + a) = p.k_i_N_A * inv_mass;
+    m.a0(4 + a, 4 + a) = -inv_tau;
+    m.b(4 + a, a) = inv_tau;
+  }
+  m.b(3, 2) = -p.gravity_m_s2;
+  // The unbalance force is linear in the angle's phasor: its columns at omega = 1 rad/s.
+  const Eigen::Vector2d per_cos = unbalance.force_N(Eigen::Vector2d(1.0, 0.0), 1.0);
+  const Eigen::Vector2d per_sin = unbalance.force_N(Eigen::Vector2d(0.0, 1.0), 1.0);
+  m.g.block<2, 1>(2, 0) = per_cos * inv_mass;
+  m.g.block<2, 1>(2, 1) = per_sin * inv_mass;
+  return m;
+}
+
 }  // namespace
 
 PointMassPlant::PointMassPlant(const PointMassParams& params, std::uint64_t seed)
@@ -41,7 +67,13 @@ PointMassPlant::PointMassPlant(const PointMassParams& params, std::uint64_t seed
       unbalance_(UnbalanceParams{params.mass_kg, params.unbalance_eccentricity_m,
                                  params.unbalance_phase_rad}),
       sensor_(Runout(params.runout), params.noise, seed),
-      rk4_(params.sub_steps) {
+      rk4_(params.sub_steps),
+      exact_(free_dynamics(params, unbalance_)),
+      // Off the ring |(x, y)| <= r and |(i_x, i_y)| <= sqrt(2) i_max.
+      ring_alpha_per_s2_(std::abs(params.k_x_N_m) / params.mass_kg),
+      ring_beta_m_s2_(std::abs(params.k_i_N_A) * std::numbers::sqrt2 *
+                          params.amplifier.current_limit_A / params.mass_kg +
+                      std::abs(params.gravity_m_s2)) {
   place_rotor(0.0, -params.touchdown.clearance_m);
 }
 
@@ -63,11 +95,15 @@ void PointMassPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept 
 void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
   const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);
+  if (params_.integration == Integration::kExactAwayFromRing &&
+      advance_exact(dt_s, ref_x_A, ref_y_A)) {
+    return;
+  }
   const double omega = kinematics_.omega_rad_s();
   const double k_x = params_.k_x_N_m;
   const double k_i = params_.k_i_N_A;
   const double g = params_.gravity_m_s2;
-  phasors_.prepare(kinematics_.angle_rad(), omega, dt_s / rk4_.sub_steps(), rk4_.sub_steps());
+  phasors_.prepare(kinematics_.phasor(), omega, dt_s / rk4_.sub_steps(), rk4_.sub_steps());
 
   auto derivative = [&](double tau_s, const State& s, State& ds) noexcept {
     const Eigen::Vector2d pos = s.segment<2>(0);
@@ -96,10 +132,36 @@ void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) 
   }
 }
 
+bool PointMassPlant::advance_exact(double dt_s, double ref_x_A, double ref_y_A) noexcept {
+  // Disarmed: the rotor has not lifted clear since its last contact; RK4 re-arms the counter
+  // at the sub-step where it does.
+  if (!counter_.armed()) return false;
+  const double unbalance_m_s2 =
+      unbalance_.amplitude_N(kinematics_.omega_rad_s()) * inv_mass_per_kg_;
+  const double clearance_m = params_.touchdown.clearance_m;
+  const double limit_m =
+      clearance_m -
+      ring_margin_m(ring_alpha_per_s2_, ring_beta_m_s2_ + unbalance_m_s2, clearance_m, dt_s);
+  if (!(limit_m > 0.0)) return false;
+  const double limit2_m2 = limit_m * limit_m;
+  if (!(state_.head<2>().squaredNorm() < limit2_m2)) return false;
+  State next = state_;
+  exact_.advance(dt_s, kinematics_.speed_hz(), kinematics_.phasor(),
+                 Eigen::Vector3d(ref_x_A, ref_y_A, 1.0), next);
+  // Near the ring at the end (or non-finite): RK4 takes the period from its start.
+  if (!(next.head<2>().squaredNorm() < limit2_m2) || !next.allFinite()) return false;
+  // The exact lag stays between the start current and the clamped reference; this only
+  // removes rounding past the limit.
+  next(4) = amplifier_.limit_current(next(4));
+  next(5) = amplifier_.limit_current(next(5));
+  state_ = next;
+  return true;
+}
+
 control::Measurement PointMassPlant::sample() noexcept {
   control::Measurement m;
   const double angle = kinematics_.angle_rad();
-  const Eigen::Vector2d x = sensor_.displacement_m(state_.segment<2>(0), angle);
+  const Eigen::Vector2d x = sensor_.displacement_m(state_.segment<2>(0), kinematics_.phasor());
   const Eigen::Vector2d i = sensor_.current_A(state_.segment<2>(4));
   m.displacement_m[0] = x.x();
   m.displacement_m[1] = x.y();

@@ -11,6 +11,7 @@
 
 #include "control/plant/amplifier.hpp"
 #include "control/plant/contact_counter.hpp"
+#include "control/plant/exact_linear_step.hpp"
 #include "control/plant/linear_model.hpp"
 #include "control/plant/plant.hpp"
 #include "control/plant/rk4.hpp"
@@ -37,6 +38,7 @@ struct PointMassParams {
   std::vector<RunoutHarmonic> runout;
   SensorNoiseParams noise;
   int sub_steps = 4;  ///< RK4 sub-steps per step() (see kDefaultMaxSubStep_s)
+  Integration integration = Integration::kExactAwayFromRing;
 };
 
 /// m x'' = k_x x + k_i i_x + f_u,x + f_c,x
@@ -44,6 +46,14 @@ struct PointMassParams {
 /// i' = (i_ref - i) / tau, limited; f_u the unbalance, f_c the touchdown ring.
 /// State [x, y, x', y', i_x, i_y]. Axes {"x", "y"}. The rotor starts resting on the ring at
 /// y = -clearance, at rest, with zero coil current.
+///
+/// Integration (params.integration): away from the ring the equations are linear in the
+/// state (the amplifier clamps the reference, and the lag keeps the current inside the limit,
+/// so no limit acts), and a period is one ExactLinearStep. RK4 sub-steps take over when the
+/// contact counter is disarmed (the rotor has not yet lifted clear of the ring since its last
+/// contact) or the excursion at the start or the end of the period is within
+/// ring_margin_m() of the clearance (0.16 um at 10 kHz): then no contact can have been
+/// skipped, and the contact counter sees the same sub-step excursions as with RK4 alone.
 ///
 /// Signals, per axis a in {x, y}: "<a>_true" [m]; "i_<a>" coil current [A]; "f_<a>" =
 /// k_x a + k_i i_a [N], the magnetic force of the bearing on the rotor, positive along +a
@@ -89,6 +99,9 @@ class PointMassPlant final : public Plant, public Linearisable {
 
  private:
   void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept;
+  /// One ExactLinearStep if the rotor stays clear of the ring over it; false (state
+  /// untouched) if RK4 must take the period.
+  bool advance_exact(double dt_s, double ref_x_A, double ref_y_A) noexcept;
 
   PointMassParams params_;
   double inv_mass_per_kg_;
@@ -99,6 +112,10 @@ class PointMassPlant final : public Plant, public Linearisable {
   RotorKinematics kinematics_;
   Rk4<kStates> rk4_;
   StagePhasors phasors_;
+  ExactLinearStep<kStates, 3> exact_;  ///< inputs i_ref_x, i_ref_y, 1 (gravity)
+  /// Bound |acceleration| <= alpha r + beta + unbalance / m off the ring (see ring_margin_m).
+  double ring_alpha_per_s2_;
+  double ring_beta_m_s2_;
   ContactCounter counter_;
   State state_ = State::Zero();
   double time_s_ = 0.0;

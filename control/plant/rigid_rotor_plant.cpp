@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "control/plant/ring_margin.hpp"
+
 namespace ambd::plant {
 namespace {
 
@@ -47,6 +49,51 @@ Unbalance plane_unbalance(const RigidRotorParams& p, double sign) {
   return Unbalance(UnbalanceParams{0.5 * p.mass_kg, std::abs(e), std::arg(e)});
 }
 
+using ExactStep = ExactLinearStep<RigidRotorPlant::kStates, 5>;
+
+/// The equations off the rings, for ExactLinearStep; the same terms as advance_state()'s ODE.
+ExactStep::Model free_dynamics(const RigidRotorParams& p, const std::array<Unbalance, 2>& u) {
+  ExactStep::Model m;
+  const double inv_mass = 1.0 / p.mass_kg;
+  const double inv_jr = 1.0 / p.transverse_inertia_kg_m2;
+  const double l = p.bearing_offset_m;
+  const double kA = p.bearings[0].k_x_N_m;
+  const double kB = p.bearings[1].k_x_N_m;
+  const double kiA = p.bearings[0].k_i_N_A;
+  const double kiB = p.bearings[1].k_i_N_A;
+  const double inv_tau = 1.0 / p.amplifier.time_constant_s;
+  for (int k = 0; k < 4; ++k) m.a0(k, 4 + k) = 1.0;
+  for (int d = 0; d < 2; ++d) {  // x with slope a, y with slope b
+    const int trans = d;
+    const int tilt = 2 + d;
+    m.a0(4 + trans, trans) = (kA + kB) * inv_mass;
+    m.a0(4 + trans, tilt) = l * (kA - kB) * inv_mass;
+    m.a0(4 + tilt, trans) = l * (kA - kB) * inv_jr;
+    m.a0(4 + tilt, tilt) = l * l * (kA + kB) * inv_jr;
+    m.a0(4 + trans, 8 + d) = kiA * inv_mass;
+    m.a0(4 + trans, 10 + d) = kiB * inv_mass;
+    m.a0(4 + tilt, 8 + d) = l * kiA * inv_jr;
+    m.a0(4 + tilt, 10 + d) = -l * kiB * inv_jr;
+  }
+  const double gyro_per_omega = p.polar_inertia_kg_m2 * inv_jr;
+  m.a1(6, 7) = -gyro_per_omega;
+  m.a1(7, 6) = gyro_per_omega;
+  for (int k = 0; k < 4; ++k) {
+    m.a0(8 + k, 8 + k) = -inv_tau;
+    m.b(8 + k, k) = inv_tau;
+  }
+  m.b(5, 4) = -p.gravity_m_s2;
+  // The unbalance forces are linear in the angle's phasor: their columns at omega = 1 rad/s.
+  for (int c = 0; c < 2; ++c) {
+    const Eigen::Vector2d phasor = c == 0 ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d(0.0, 1.0);
+    const Eigen::Vector2d fA = u[0].force_N(phasor, 1.0);
+    const Eigen::Vector2d fB = u[1].force_N(phasor, 1.0);
+    m.g.block<2, 1>(4, c) = (fA + fB) * inv_mass;
+    m.g.block<2, 1>(6, c) = l * (fA - fB) * inv_jr;
+  }
+  return m;
+}
+
 }  // namespace
 
 RigidRotorPlant::RigidRotorPlant(const RigidRotorParams& params, std::uint64_t seed)
@@ -58,7 +105,15 @@ RigidRotorPlant::RigidRotorPlant(const RigidRotorParams& params, std::uint64_t s
       unbalance_{plane_unbalance(params, 1.0), plane_unbalance(params, -1.0)},
       sensors_{Sensor(Runout(params.runout), params.noise, seed),
                Sensor(Runout(params.runout), params.noise, derived_seed(seed, 1))},
-      rk4_(params.sub_steps) {
+      rk4_(params.sub_steps),
+      exact_(free_dynamics(params, unbalance_)),
+      // Both ring-plane excursions within r bound the bearing-plane ones by
+      // r (1 + l_m / l_td); each coil current pair is within sqrt(2) i_max.
+      force_alpha_N_m_(
+          (std::abs(params.bearings[0].k_x_N_m) + std::abs(params.bearings[1].k_x_N_m)) *
+          (1.0 + params.bearing_offset_m / params.touchdown_offset_m)),
+      force_beta_N_((std::abs(params.bearings[0].k_i_N_A) + std::abs(params.bearings[1].k_i_N_A)) *
+                    std::numbers::sqrt2 * params.amplifier.current_limit_A) {
   place_rotor(Eigen::Vector4d(0.0, -params.touchdown.clearance_m, 0.0, 0.0),
               Eigen::Vector4d::Zero());
 }
@@ -87,6 +142,9 @@ void RigidRotorPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept
 void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   std::array<double, 4> ref_A{};
   for (std::size_t k = 0; k < 4; ++k) ref_A[k] = amplifier_.limit_reference(current_ref_A[k]);
+  if (params_.integration == Integration::kExactAwayFromRing && advance_exact(dt_s, ref_A)) {
+    return;
+  }
   const double omega = kinematics_.omega_rad_s();
   const double gyro = params_.polar_inertia_kg_m2 * omega;
   const double l_m = params_.bearing_offset_m;
@@ -94,7 +152,7 @@ void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A)
   const BearingCoefficients& bA = params_.bearings[0];
   const BearingCoefficients& bB = params_.bearings[1];
   const double g = params_.gravity_m_s2;
-  phasors_.prepare(kinematics_.angle_rad(), omega, dt_s / rk4_.sub_steps(), rk4_.sub_steps());
+  phasors_.prepare(kinematics_.phasor(), omega, dt_s / rk4_.sub_steps(), rk4_.sub_steps());
 
   auto derivative = [&](double tau_s, const State& s, State& ds) noexcept {
     const Eigen::Vector2d& phasor = phasors_.at(tau_s);
@@ -134,13 +192,56 @@ void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A)
   }
 }
 
+bool RigidRotorPlant::clear_of_rings(const State& s, double limit_m) const noexcept {
+  const double l = params_.touchdown_offset_m;
+  const double limit2_m2 = limit_m * limit_m;
+  return at_plane(s, l).squaredNorm() < limit2_m2 && at_plane(s, -l).squaredNorm() < limit2_m2;
+}
+
+bool RigidRotorPlant::advance_exact(double dt_s, const std::array<double, 4>& ref_A) noexcept {
+  // Disarmed: the rotor has not lifted clear of that ring since its last contact; RK4
+  // re-arms the counter at the sub-step where it does.
+  if (!counters_[0].armed() || !counters_[1].armed()) return false;
+  // Acceleration at a ring plane off the rings (see ring_margin_m): centre |x''| <=
+  // sum|F| / m + g, slopes |a''| <= (l_m sum|F| + J_z |W| |a'|) / J_r with |a'| growing by at
+  // most dt sup|a''| over the period, and the plane's |p''| <= |x''| + l_td |a''|.
+  const double omega = kinematics_.omega_rad_s();
+  const double l_m = params_.bearing_offset_m;
+  const double l_td = params_.touchdown_offset_m;
+  const double m = params_.mass_kg;
+  const double gyro = params_.polar_inertia_kg_m2 * std::abs(omega);
+  const double tilt_inertia = params_.transverse_inertia_kg_m2 - gyro * dt_s;
+  if (!(tilt_inertia > 0.0)) return false;
+  const double beta_F =
+      force_beta_N_ + unbalance_[0].amplitude_N(omega) + unbalance_[1].amplitude_N(omega);
+  const double tilt_rate = state_.segment<2>(6).norm();
+  const double alpha = force_alpha_N_m_ / m + l_td * l_m * force_alpha_N_m_ / tilt_inertia;
+  const double beta = beta_F / m + std::abs(params_.gravity_m_s2) +
+                      l_td * (l_m * beta_F + gyro * tilt_rate) / tilt_inertia;
+  const double clearance_m = params_.touchdown.clearance_m;
+  const double limit_m = clearance_m - ring_margin_m(alpha, beta, clearance_m, dt_s);
+  if (!(limit_m > 0.0) || !clear_of_rings(state_, limit_m)) return false;
+  State next = state_;
+  Eigen::Matrix<double, 5, 1> u;
+  u << ref_A[0], ref_A[1], ref_A[2], ref_A[3], 1.0;
+  exact_.advance(dt_s, kinematics_.speed_hz(), kinematics_.phasor(), u, next);
+  // Near a ring at the end (or non-finite): RK4 takes the period from its start.
+  if (!clear_of_rings(next, limit_m) || !next.allFinite()) return false;
+  // The exact lag stays between the start current and the clamped reference; this only
+  // removes rounding past the limit.
+  for (int k = 8; k < 12; ++k) next(k) = amplifier_.limit_current(next(k));
+  state_ = next;
+  return true;
+}
+
 control::Measurement RigidRotorPlant::sample() noexcept {
   control::Measurement m;
   const double angle = kinematics_.angle_rad();
   const double l_s = params_.sensor_offset_m;
   for (std::size_t plane = 0; plane < 2; ++plane) {
     const double z = plane == 0 ? l_s : -l_s;
-    const Eigen::Vector2d x = sensors_[plane].displacement_m(at_plane(state_, z), angle);
+    const Eigen::Vector2d x =
+        sensors_[plane].displacement_m(at_plane(state_, z), kinematics_.phasor());
     const Eigen::Vector2d i = sensors_[plane].current_A(state_.segment<2>(8 + 2 * plane));
     m.displacement_m[2 * plane] = x.x();
     m.displacement_m[2 * plane + 1] = x.y();

@@ -11,6 +11,7 @@
 
 #include "control/plant/amplifier.hpp"
 #include "control/plant/contact_counter.hpp"
+#include "control/plant/exact_linear_step.hpp"
 #include "control/plant/linear_model.hpp"
 #include "control/plant/plant.hpp"
 #include "control/plant/rk4.hpp"
@@ -55,6 +56,7 @@ struct RigidRotorParams {
   std::vector<RunoutHarmonic> runout;  ///< the same harmonics on both sensor planes
   SensorNoiseParams noise;             ///< independent noise on every channel
   int sub_steps = 4;                   ///< RK4 sub-steps per step() (see kDefaultMaxSubStep_s)
+  Integration integration = Integration::kExactAwayFromRing;
 };
 
 /// Coordinates: z along the spin axis (positive spin turns +x towards +y); the centre's
@@ -75,6 +77,12 @@ struct RigidRotorParams {
 /// bearing on the rotor (d the displacement at the bearing plane; the housing carries the
 /// reaction); "f_contact_<a>" force of that plane's touchdown ring on the rotor [N].
 /// touchdowns() is the sum over both rings (each counted as ContactCounter describes).
+///
+/// Integration (params.integration) as model A's (PointMassPlant): one ExactLinearStep per
+/// period while both rings' counters are armed and both planes' excursions at the start and
+/// the end of the period are more than ring_margin_m() inside the clearance, RK4 sub-steps
+/// otherwise. The gyroscopic terms make the exact step depend on the speed: it interpolates
+/// between discretisations on a 1 Hz grid (ExactLinearStep).
 class RigidRotorPlant final : public Plant, public Linearisable {
  public:
   static constexpr int kStates = 12;
@@ -118,6 +126,11 @@ class RigidRotorPlant final : public Plant, public Linearisable {
 
  private:
   void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept;
+  /// One ExactLinearStep if the rotor stays clear of both rings over it; false (state
+  /// untouched) if RK4 must take the period.
+  bool advance_exact(double dt_s, const std::array<double, 4>& ref_A) noexcept;
+  /// Excursions below limit_m at both ring planes.
+  [[nodiscard]] bool clear_of_rings(const State& s, double limit_m) const noexcept;
   /// Displacement (x, y) at axial position z_m from a state.
   [[nodiscard]] static Eigen::Vector2d at_plane(const State& s, double z_m) noexcept {
     return {s(0) + z_m * s(2), s(1) + z_m * s(3)};
@@ -136,6 +149,11 @@ class RigidRotorPlant final : public Plant, public Linearisable {
   RotorKinematics kinematics_;
   Rk4<kStates> rk4_;
   StagePhasors phasors_;
+  ExactLinearStep<kStates, 5> exact_;  ///< inputs i_ref per axis, 1 (gravity)
+  /// Sum over both bearings of the bound on |F| off the rings, alpha r + beta (without the
+  /// unbalance), with r the larger ring-plane excursion (see advance_exact).
+  double force_alpha_N_m_;
+  double force_beta_N_;
   std::array<ContactCounter, 2> counters_;
   State state_ = State::Zero();
   double time_s_ = 0.0;

@@ -24,6 +24,11 @@ class Unbalance {
         cos_phase_(std::cos(params.phase_rad)),
         sin_phase_(std::sin(params.phase_rad)) {}
 
+  /// Real-time safe. The force's magnitude m e W^2 [N].
+  [[nodiscard]] double amplitude_N(double omega_rad_s) const noexcept {
+    return me_kg_m_ * omega_rad_s * omega_rad_s;
+  }
+
   /// Real-time safe. Force on the rotor [N] at rotor angle angle_rad and speed omega_rad_s.
   [[nodiscard]] Eigen::Vector2d force_N(double angle_rad, double omega_rad_s) const noexcept {
     return force_N(Eigen::Vector2d(std::cos(angle_rad), std::sin(angle_rad)), omega_rad_s);

@@ -12,14 +12,15 @@
 namespace ambd::plant {
 namespace {
 
-// Runs 1e5 control periods with every feature active (speed, unbalance, runout, noise,
-// contact on the ring, saturating currents) and counts allocations in the hot calls.
+// Runs 1e5 control periods with every feature active (speed changing across the exact
+// steps' speed grid, unbalance, runout, noise, contact on the ring, saturating currents) and
+// counts allocations in the hot calls.
 std::size_t allocations_in_loop(Plant& p) {
   std::vector<double> signals(p.signal_names().size());
-  p.set_speed_hz(200.0);
   const test::AllocationCounter counter;
   double sink = 0.0;
   for (int k = 0; k < 100000; ++k) {
+    p.set_speed_hz(150.0 + 50.0 * std::sin(2e-4 * k));
     const double ref = 6.0 * std::sin(1e-3 * k);  // beyond the 4 A limit, lifts and drops
     p.step(1e-4, {ref, ref, -ref, ref});
     const control::Measurement m = p.sample();
