@@ -10,15 +10,6 @@
 
 namespace ambd::plant {
 
-/// How a plant integrates its dynamics over a control period.
-enum class Integration {
-  /// ExactLinearStep while the rotor is clear of the ring (see RingMargin), RK4 sub-steps
-  /// near it and in contact. The default.
-  kExactAwayFromRing,
-  /// RK4 sub-steps always (the reference the exact path is tested against).
-  kRk4Only,
-};
-
 /// Speed grid of ExactLinearStep's cached discretisations [Hz] (see the class comment).
 inline constexpr double kDefaultSpeedGrid_hz = 1.0;
 

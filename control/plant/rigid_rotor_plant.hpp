@@ -12,6 +12,7 @@
 #include "control/plant/amplifier.hpp"
 #include "control/plant/contact_counter.hpp"
 #include "control/plant/exact_linear_step.hpp"
+#include "control/plant/integration.hpp"
 #include "control/plant/linear_model.hpp"
 #include "control/plant/plant.hpp"
 #include "control/plant/rk4.hpp"

@@ -130,6 +130,23 @@ TEST(PlantFactory, RangesAreChecked) {
   EXPECT_NE(gap.find("must be below the clearance"), std::string::npos) << gap;
 }
 
+TEST(PlantFactory, IntegrationMethodIsChosenPerPlant) {
+  auto exact = Doc(R"({"plant": {"model": "A"}})").make();
+  auto rk4 = Doc(R"({"plant": {"model": "A", "integration": "rk4"}})").make();
+  auto c = Doc(R"({"plant": {"model": "C", "integration": "exact"}})").make();
+  EXPECT_EQ(dynamic_cast<plant::PointMassPlant&>(*exact).params().integration,
+            plant::Integration::kExactAwayFromRing);
+  EXPECT_EQ(dynamic_cast<plant::PointMassPlant&>(*rk4).params().integration,
+            plant::Integration::kRk4Only);
+  EXPECT_EQ(dynamic_cast<plant::RigidRotorPlant&>(*c).params().integration,
+            plant::Integration::kExactAwayFromRing);
+  const std::string bad = error_of(R"({"plant": {"model": "A", "integration": "euler"}})");
+  EXPECT_NE(bad.find("/plant/integration: must be \"exact\" or \"rk4\""), std::string::npos) << bad;
+  // Model B is always RK4 (its bearing force is nonlinear): the key is not one of its keys.
+  const std::string b = error_of(R"({"plant": {"model": "B", "integration": "rk4"}})");
+  EXPECT_NE(b.find("/plant/integration: unknown key"), std::string::npos) << b;
+}
+
 TEST(PlantFactory, UnknownModelIsRejected) {
   // Model B's own factory tests: plant_model_b_factory_test.cpp.
   EXPECT_NE(error_of(R"({"plant": {"model": "D"}})").find("must be one of"), std::string::npos);
