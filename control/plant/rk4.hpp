@@ -1,6 +1,7 @@
 #pragma once
 // The plants' integrator: classical fourth-order Runge-Kutta on a fixed-size state, with a
-// fixed number of sub-steps per control period.
+// fixed number of sub-steps per control period. Models A and C use it only near the
+// touchdown ring and in contact (elsewhere ExactLinearStep); model B always.
 #include <cmath>
 
 #include <Eigen/Core>
