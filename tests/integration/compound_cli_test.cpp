@@ -15,40 +15,23 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CliRun run_ambd(const std::string& args) {
-  const std::string cmd = std::string(AMBD_BINARY) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ambd::test::CliRun;
+using ambd::test::run_ambd;
 
 std::string repo(const std::string& relative) {
-  return (fs::path(AMBD_SOURCE_DIR) / relative).string();
+  return ambd::test::repo_path(relative);
 }
-
 fs::path temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "ambd_compound_cli_test";
-  fs::create_directories(dir);
-  return dir / name;
+  return ambd::test::scratch_path("ambd_compound_cli_test", name);
 }
-
 nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
+  return ambd::test::read_json_file(p);
 }
 
 nlohmann::json simulate(const std::string& scenario_path, const std::string& tag) {

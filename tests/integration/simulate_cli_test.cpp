@@ -12,40 +12,23 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CliRun run_ambd(const std::string& args) {
-  const std::string cmd = std::string(AMBD_BINARY) + " " + args + " 2>&1";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) r.output += buf;
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using ambd::test::CliRun;
+using ambd::test::run_ambd;
 
 std::string repo(const std::string& relative) {
-  return (fs::path(AMBD_SOURCE_DIR) / relative).string();
+  return ambd::test::repo_path(relative);
 }
-
 fs::path temp_path(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "ambd_cli_test";
-  fs::create_directories(dir);
-  return dir / name;
+  return ambd::test::scratch_path("ambd_cli_test", name);
 }
-
 nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
+  return ambd::test::read_json_file(p);
 }
 
 nlohmann::json scenario(const std::string& relative) {
@@ -164,16 +147,16 @@ double y_crosstalk_m(const std::string& scenario_file, const char* before, const
 TEST(SimulateCli, PaperBCrossTalkUnderPidMatchesThePaper) {
   // Paper B: under PID a 20 um x step moves y by 7.6 um (simulation), a 40 um step by 21.3 um
   // (experiment); the model check finds 7.8 um for the 20 um step with gravity on y.
-  EXPECT_NEAR(y_crosstalk_m("config/scenarios/paper_b_pid_step_20um.json", "before_step",
-                            "after_step"),
-              7.6e-6, 0.5e-6);
-  EXPECT_NEAR(y_crosstalk_m("config/scenarios/paper_b_pid_step_40um.json", "before_step",
-                            "after_step"),
-              21.3e-6, 2e-6);
+  EXPECT_NEAR(
+      y_crosstalk_m("config/scenarios/paper_b_pid_step_20um.json", "before_step", "after_step"),
+      7.6e-6, 0.5e-6);
+  EXPECT_NEAR(
+      y_crosstalk_m("config/scenarios/paper_b_pid_step_40um.json", "before_step", "after_step"),
+      21.3e-6, 2e-6);
   // The 18 um sine: the paper has 4.9 um (simulation) and 8.4 um (experiment), at a frequency it
   // does not give; 5 Hz here.
-  const double sine = y_crosstalk_m("config/scenarios/paper_b_pid_sine_18um.json", "before_sine",
-                                    "sine");
+  const double sine =
+      y_crosstalk_m("config/scenarios/paper_b_pid_sine_18um.json", "before_sine", "sine");
   EXPECT_GT(sine, 4.0e-6);
   EXPECT_LT(sine, 8.4e-6);
 }
