@@ -33,6 +33,14 @@ class CompensationControl {
   virtual bool enable_compensation() noexcept = 0;
   /// Drops to PID only, bumplessly: the PID continues from the last command (Pid::track).
   virtual void disable_compensation() noexcept = 0;
+  /// The supervisor's fade (supervisor.hpp, Decision::compensation_weight), every period
+  /// compensation is off, before step(). At the first call after compensation ended (by
+  /// disable_compensation or the controller's own fallback) the harmonic parts' output of the
+  /// last compensating period is taken back from the PID (which disable_compensation had
+  /// made continue from the whole last command) and held; from then on step() adds it scaled
+  /// by weight (clamped to [0, 1]) until a call with 0. Never called: the PID keeps the whole
+  /// last command (the plain bumpless hand-over).
+  virtual void fade_compensation(double weight) noexcept = 0;
 
   /// Starts a slow-roll runout calibration (drops compensation first). False if the
   /// controller has no runout orders configured.

@@ -85,6 +85,9 @@ void CompoundController::reset() noexcept {
   compensating_ = params_.compensating_at_start;
   starting_ = compensating_;
   last_command_A_.fill(0.0);
+  harmonic_A_.fill(0.0);
+  fade_pending_ = false;
+  fading_ = false;
 }
 
 // Bumpless hand-over to the PID alone. The PID has been fed the displacement without its
@@ -118,16 +121,39 @@ bool CompoundController::enable_compensation() noexcept {
     suspended_ = false;
   }
   fell_back_ = false;
+  fade_pending_ = false;
+  fading_ = false;
   for (NotchDivergenceMonitor& m : monitors_) m.reset();
   return true;
 }
 
 void CompoundController::disable_compensation() noexcept {
-  if (compensating_ && !suspended_) rebase_pid();
+  if (compensating_ && !suspended_) {
+    rebase_pid();
+    held_A_ = harmonic_A_;
+    fade_pending_ = true;
+  }
   compensating_ = false;
   suspended_ = false;
   starting_ = false;
   reset_parts();
+}
+
+void CompoundController::fade_compensation(double weight) noexcept {
+  const double w = std::isfinite(weight) ? std::clamp(weight, 0.0, 1.0) : 0.0;
+  if (fade_pending_ && !compensating_) {
+    fade_pending_ = false;
+    // rebase_pid() made the PID continue from the whole last command; it continues from its
+    // own part, and the held harmonic part fades beside it.
+    AxisArray target{};
+    for (std::size_t a = 0; a < params_.axes; ++a) {
+      target[a] = last_command_A_[a] - held_A_[a] - pid_.axis(a).derivative_A();
+    }
+    pid_.track(target);
+    fading_ = true;
+  }
+  fade_weight_ = fading_ ? w : 0.0;
+  if (w <= 0.0) fading_ = false;
 }
 
 bool CompoundController::start_runout_calibration() noexcept {
@@ -243,6 +269,10 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
 
   AxisArray u{};
   pid_.step(seen, position_ref_m, u);
+  const AxisArray u_pid = u;
+  if (fading_ && !compensating_) {
+    for (std::size_t a = 0; a < n; ++a) u[a] += fade_weight_ * held_A_[a];
+  }
 
   if (active && parts.gcm) {
     for (std::size_t a = 0; a < n; ++a) {
@@ -312,6 +342,7 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
     if (!std::isfinite(v)) v = pid_.axis(a).output_A() + pid_.bias_A()[a];
     current_ref_A[a] = v;
     last_command_A_[a] = v;
+    harmonic_A_[a] = active && a < n ? v - u_pid[a] : 0.0;
   }
 
   if (active && params_.fallback_on_divergence && diverged()) {

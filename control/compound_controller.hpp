@@ -127,6 +127,10 @@ class CompoundController final : public Controller, public CompensationControl {
 
   bool enable_compensation() noexcept override;
   void disable_compensation() noexcept override;
+  /// The held harmonic output is that of the last compensating period, constant (not
+  /// rotating) over the fade: the fade is short (<= 15 ms), and its purpose is that the
+  /// command does not step.
+  void fade_compensation(double weight) noexcept override;
   /// The fallback: PID only from the next period, continuing from the last command (the PID is
   /// re-based on the last sample and tracks the last command: see rebase_pid in the .cpp).
   void drop_to_pid() noexcept { disable_compensation(); }
@@ -186,6 +190,11 @@ class CompoundController final : public Controller, public CompensationControl {
   bool calibrating_ = false;
   bool fell_back_ = false;
   AxisArray last_command_A_{};
+  AxisArray harmonic_A_{};  // the last command minus the PID's part of it
+  AxisArray held_A_{};      // harmonic_A_ at the hand-over, for the fade
+  bool fade_pending_ = false;
+  bool fading_ = false;
+  double fade_weight_ = 0.0;
   AxisArray target_A_{};
   double ff_omega_ = 0.0;  // the speed ff_inverse_ is for
   std::complex<double> ff_inverse_{1.0, 0.0};

@@ -2,7 +2,9 @@
 
 #include <stdexcept>
 
+#include "control/plant/unbalance_step.hpp"
 #include "daemon/controller_factory.hpp"
+#include "daemon/fault_config.hpp"
 #include "daemon/json_reader.hpp"
 #include "daemon/plant_factory.hpp"
 #include "daemon/plant_params.hpp"
@@ -13,21 +15,6 @@ namespace ambd::daemon {
 namespace {
 
 using config::ObjectReader;
-
-// The plant parameter the daemon needs beyond the plant itself (the touchdown clearance for
-// the supervisor's zones, the amplifier limit for the limiter): the params file's value, or the
-// plant section's override of it. make_plant() has already validated both.
-double plant_param(const nlohmann::json& plant_section, const std::string& key) {
-  if (plant_section.contains("overrides") && plant_section["overrides"].contains(key)) {
-    return plant_section["overrides"][key].get<double>();
-  }
-  const std::string model = plant_section.at("model").get<std::string>();
-  const std::string path = resolve_repo_path(plant_section.contains("params")
-                                                 ? plant_section["params"].get<std::string>()
-                                                 : std::string(default_params_file(model.at(0))));
-  const config::JsonSource src = config::load_json_file(path);
-  return src.root.at("params").at(key).at("value").get<double>();
-}
 
 std::unique_ptr<control::Controller> read_controller(ObjectReader& root, std::size_t axes,
                                                      double period_s) {
@@ -45,31 +32,6 @@ std::unique_ptr<control::Controller> read_controller(ObjectReader& root, std::si
   auto controller = config::make_controller(c, axes, period_s);
   c.finish();
   return controller;
-}
-
-supervisor::SupervisorConfig read_supervisor(ObjectReader& root, std::size_t axes,
-                                             double clearance_m) {
-  if (!root.has("supervisor")) {
-    supervisor::SupervisorConfig c;
-    c.axes = axes;
-    c.min_clearance_m = clearance_m;
-    return c;
-  }
-  const nlohmann::json& value = root.raw("supervisor");
-  if (value.is_string()) {
-    // A file like config/supervisor/supervisor.json: {"description", "supervisor": {...}}.
-    const config::JsonSource src =
-        config::load_json_file(resolve_repo_path(value.get<std::string>()));
-    ObjectReader file(src, src.root, "");
-    (void)file.string("description", "");
-    ObjectReader section = file.object("supervisor");
-    auto c = config::read_supervisor_config(section, axes, clearance_m);
-    file.finish();
-    return c;
-  }
-  if (!value.is_object()) root.fail("supervisor", "must be an object or the path of a file");
-  ObjectReader section(root.source(), value, "/supervisor");
-  return config::read_supervisor_config(section, axes, clearance_m);
 }
 
 }  // namespace
@@ -99,7 +61,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
   const double amplifier_limit_A = plant_param(plant_json, "current_limit");
 
   c.controller = read_controller(root, c.plant->axes(), period_s);
-  c.supervisor = read_supervisor(root, c.plant->axes(), clearance_m);
+  c.supervisor = config::read_supervisor_value(root, c.plant->axes(), clearance_m);
   try {
     const supervisor::Supervisor check(c.supervisor);
   } catch (const std::invalid_argument& e) {
@@ -118,9 +80,20 @@ DaemonConfig load_daemon_config(const std::string& path) {
   if (auto san = root.optional_object("sanity")) {
     c.loop.sanity.max_displacement_m =
         san->number("max_displacement_m", c.loop.sanity.max_displacement_m, config::kPositive);
+    c.loop.sanity.stuck_samples = static_cast<std::uint32_t>(
+        san->integer("stuck_samples", c.loop.sanity.stuck_samples, 0, 1000000));
     san->finish();
   }
   if (root.has("duration_s")) c.duration_s = root.number("duration_s", config::kPositive);
+  if (auto fi = root.optional_object("fault_injection")) {
+    c.fault_injection_enabled = fi->boolean("enabled", false);
+    if (fi->has("faults")) {
+      c.faults =
+          config::read_faults(fi->array("faults"), c.plant->axis_names(), 1e6,
+                              dynamic_cast<const plant::UnbalanceStep*>(c.plant.get()) != nullptr);
+    }
+    fi->finish();
+  }
   root.finish();
   return c;
 }

@@ -7,9 +7,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "control/controller.hpp"
 #include "control/plant/plant.hpp"
+#include "daemon/fault_spec.hpp"
 #include "daemon/rt_loop.hpp"
 #include "supervisor/config.hpp"
 
@@ -26,6 +28,10 @@ struct DaemonConfig {
   std::unique_ptr<control::Controller> controller;
   supervisor::SupervisorConfig supervisor{};
   std::optional<double> duration_s;  ///< stop (land, then exit) after this long
+  /// "fault_injection": the faults are always validated, injected only when enabled (t_s on
+  /// the loop clock from the start).
+  bool fault_injection_enabled = false;
+  std::vector<FaultSpec> faults;
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on

@@ -103,7 +103,15 @@ int run_daemon(const RunOptions& options) {
   log(kInfo, "config " + path + ": sim rig, " + std::to_string(cfg.plant->axes()) + " axes, " +
                  std::to_string(static_cast<long>(cfg.loop.rate_hz)) + " Hz");
 
-  SimRig rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz);
+  SimRigConfig rig_config;
+  rig_config.spin_for_loop_faults = true;
+  SimRig rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
+  std::unique_ptr<FaultInjector> faults;
+  if (cfg.fault_injection_enabled && !cfg.faults.empty()) {
+    faults = std::make_unique<FaultInjector>(cfg.faults, rig.axes(), cfg.seed);
+    rig.set_fault_injector(faults.get());
+    log(kWarning, "fault injection enabled: " + std::to_string(cfg.faults.size()) + " fault(s)");
+  }
   supervisor::Supervisor supervisor(cfg.supervisor);
   auto commands = std::make_unique<CommandQueue>();
   auto events = std::make_unique<EventQueue>();

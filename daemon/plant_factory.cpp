@@ -321,6 +321,18 @@ const char* default_params_file(char model) noexcept {
   }
 }
 
+double plant_param(const nlohmann::json& plant_section, const std::string& key) {
+  if (plant_section.contains("overrides") && plant_section["overrides"].contains(key)) {
+    return plant_section["overrides"][key].get<double>();
+  }
+  const std::string model = plant_section.at("model").get<std::string>();
+  const std::string path = resolve_repo_path(plant_section.contains("params")
+                                                 ? plant_section["params"].get<std::string>()
+                                                 : std::string(default_params_file(model.at(0))));
+  const config::JsonSource src = config::load_json_file(path);
+  return src.root.at("params").at(key).at("value").get<double>();
+}
+
 std::unique_ptr<plant::Plant> make_plant(ObjectReader& plant_section,
                                          ObjectReader* disturbances_section, std::uint64_t seed,
                                          double control_period_s) {

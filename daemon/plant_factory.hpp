@@ -48,6 +48,12 @@ namespace ambd::daemon {
 /// The parameter file a model uses when the plant section names none.
 [[nodiscard]] const char* default_params_file(char model) noexcept;
 
+/// A plant parameter the daemon and the supervised simulator need beyond the plant (the
+/// touchdown clearance for the supervisor's zones, the amplifier limit for the limiter): the
+/// params file's value, or the plant section's override of it. For a plant section
+/// make_plant() has already validated.
+[[nodiscard]] double plant_param(const nlohmann::json& plant_section, const std::string& key);
+
 /// For analysis code: the plant's linearisation interface, or nullptr if it has none.
 [[nodiscard]] inline const plant::Linearisable* linearisable(const plant::Plant& p) noexcept {
   return dynamic_cast<const plant::Linearisable*>(&p);

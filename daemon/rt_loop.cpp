@@ -67,9 +67,19 @@ RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor
   }
 }
 
-bool RtLoop::sample_is_bad(const RigSample& s) const noexcept {
+bool RtLoop::sample_is_bad(const RigSample& s) noexcept {
   if (s.flagged_stale) return true;
   if (have_seq_ && s.seq == last_seq_) return true;  // repeated: the rig did not refresh
+  // Each axis on its own: one frozen probe among live ones is the usual failure.
+  bool stuck = false;
+  for (std::size_t a = 0; a < axes_; ++a) {
+    const bool same = have_seq_ && s.measurement.displacement_m[a] == last_displacement_m_[a];
+    repeats_[a] = same ? repeats_[a] + 1 : 0;
+    stuck =
+        stuck || (config_.sanity.stuck_samples > 0 && repeats_[a] >= config_.sanity.stuck_samples);
+  }
+  last_displacement_m_ = s.measurement.displacement_m;
+  if (stuck) return true;
   for (std::size_t a = 0; a < axes_; ++a) {
     const double x = s.measurement.displacement_m[a];
     if (!std::isfinite(x) || std::abs(x) > config_.sanity.max_displacement_m) return true;
@@ -91,6 +101,8 @@ void RtLoop::run_controller(const control::Measurement& m) noexcept {
     if (d.mode == ControllerMode::kCompensating && d.theta_scheduled) {
       (void)compensation_->set_notch_theta(d.theta_rad);
     }
+    // The harmonic output fades out beside the PID after compensation ends.
+    if (d.mode == ControllerMode::kPid) compensation_->fade_compensation(d.compensation_weight);
   }
   previous_mode_ = d.mode;
   switch (d.mode) {
@@ -236,6 +248,16 @@ void RtLoop::publish_status() noexcept {
   channels_.status.write(s);
 }
 
+void RtLoop::record_timing(double late_s, double now_s) noexcept {
+  if (late_s > 0.0) {
+    ++status_.overruns;
+    ++overrun_streak_;
+    notice(LoopNotice::kOverrun, now_s, late_s);
+  } else {
+    overrun_streak_ = 0;
+  }
+}
+
 void RtLoop::open_coils() noexcept {
   command_ = RigCommand{};
   (void)rig_.write(command_);
@@ -280,14 +302,10 @@ void RtLoop::run(const std::atomic<bool>& stop) {
     // Overrun: this period's work ended past the next deadline. Skip the missed deadlines
     // instead of running a burst of late periods.
     const double late_s = seconds_of(done) - (seconds_of(deadline) + period_s_);
+    record_timing(late_s, seconds_of(done) - seconds_of(start));
     if (late_s > 0.0) {
-      ++status_.overruns;
-      ++overrun_streak_;
       const auto missed = static_cast<long>(late_s / period_s_);
       for (long m = 0; m < missed; ++m) add_ns(deadline, period_ns);
-      notice(LoopNotice::kOverrun, seconds_of(done) - seconds_of(start), late_s);
-    } else {
-      overrun_streak_ = 0;
     }
   }
   open_coils();

@@ -30,6 +30,9 @@ struct LimiterConfig {
 struct SanityConfig {
   /// A sensed displacement beyond this is out of the sensor's range: the sample is bad.
   double max_displacement_m = 1e-3;
+  /// A displacement reading repeated bit for bit this many periods in a row is a frozen
+  /// sensor (a live probe's noise never repeats that long); 0: not checked.
+  std::uint32_t stuck_samples = 100;
 };
 
 struct LoopConfig {
@@ -109,6 +112,11 @@ class RtLoop {
   /// on the way out the coils are opened and a last status published.
   void run(const std::atomic<bool>& stop);
 
+  /// How late this period's work ended past the next deadline [s] (<= 0: on time): counts
+  /// the overrun and the streak the supervisor sees. run() calls it every period; a simulated
+  /// clock (ambd simulate with loop faults) calls it in its place.
+  void record_timing(double late_s, double now_s) noexcept;
+
   /// Builds and publishes the status snapshot now (RT thread, or before/after the thread).
   void publish_status() noexcept;
 
@@ -116,9 +124,11 @@ class RtLoop {
   [[nodiscard]] const RigCommand& last_command() const noexcept { return command_; }
   [[nodiscard]] const RigSample& last_sample() const noexcept { return sample_; }
   [[nodiscard]] double period_s() const noexcept { return period_s_; }
+  /// The counters of status (overruns, bad samples, non-finite commands...) as of now.
+  [[nodiscard]] const LoopStatus& counters() const noexcept { return status_; }
 
  private:
-  bool sample_is_bad(const RigSample& sample) const noexcept;
+  bool sample_is_bad(const RigSample& sample) noexcept;
   void run_controller(const control::Measurement& m) noexcept;
   void limit(std::array<bool, control::kMaxAxes>& saturated) noexcept;
   void push_events(double now_s) noexcept;
@@ -136,6 +146,8 @@ class RtLoop {
 
   RigSample sample_{};
   std::uint64_t last_seq_ = 0;
+  control::AxisArray last_displacement_m_{};
+  std::array<std::uint32_t, control::kMaxAxes> repeats_{};
   bool have_seq_ = false;
   supervisor::Decision decision_{};
   supervisor::ControllerMode previous_mode_ = supervisor::ControllerMode::kOff;

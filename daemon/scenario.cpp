@@ -8,10 +8,14 @@
 #include "control/compensation_control.hpp"
 
 #include "control/decoupled_lqr_controller.hpp"
+#include "control/plant/unbalance_step.hpp"
 #include "daemon/controller_factory.hpp"
+#include "daemon/fault_config.hpp"
 #include "daemon/json_reader.hpp"
 #include "daemon/plant_factory.hpp"
 #include "daemon/plant_params.hpp"
+#include "daemon/supervisor_config.hpp"
+#include "supervisor/supervisor.hpp"
 
 namespace ambd::sim {
 namespace {
@@ -33,14 +37,33 @@ std::size_t axis_index(ObjectReader& r, const plant::Plant& plant) {
 }
 
 TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s,
-                          const control::CompensationControl* compensation) {
+                          const control::CompensationControl* compensation, bool supervised) {
   TimedCommand c;
   c.t_s = r.number("t_s", config::Range{0.0, duration_s});
-  c.name =
-      r.choice("command", {"levitate", "land", "reference", "reference_sine", "enable_compensation",
-                           "disable_compensation", "calibrate_runout", "set_notch_theta"});
-  if (c.name == "enable_compensation" || c.name == "disable_compensation" ||
-      c.name == "calibrate_runout" || c.name == "set_notch_theta") {
+  c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine",
+                                "enable_compensation", "disable_compensation", "calibrate_runout",
+                                "set_notch_theta", "set_speed", "reset"});
+  const bool operator_only = c.name == "set_speed" || c.name == "reset";
+  const bool unsupervised_only =
+      c.name == "reference" || c.name == "reference_sine" || c.name == "set_notch_theta";
+  if (operator_only && !supervised) {
+    r.fail("command", "\"" + c.name + "\" is an operator command: needs \"supervisor\"");
+  }
+  if (unsupervised_only && supervised) {
+    r.fail("command", "\"" + c.name +
+                          "\" is not available with a supervisor (it owns the reference and "
+                          "schedules theta: give it a schedule file instead)");
+  }
+  if (c.name == "set_speed") {
+    c.kind = CommandKind::kSetSpeed;
+    c.speed_hz = r.number("speed_hz", config::Range{0.0, 5000.0});
+  } else if (c.name == "reset") {
+    c.kind = CommandKind::kReset;
+  } else if (supervised && (c.name == "levitate" || c.name == "land")) {
+    // The supervisor's config has the ramps.
+    c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;
+  } else if (c.name == "enable_compensation" || c.name == "disable_compensation" ||
+             c.name == "calibrate_runout" || c.name == "set_notch_theta") {
     if (compensation == nullptr) {
       r.fail("command", "needs a controller with harmonic compensation (kind \"compound\")");
     }
@@ -154,12 +177,45 @@ Scenario load_scenario(const std::string& path) {
     }
   }
 
+  if (root.has("supervisor")) {
+    const double clearance_m = daemon::plant_param(plant_section.value(), "clearance");
+    SupervisedSetup setup;
+    setup.config = config::read_supervisor_value(root, s.plant->axes(), clearance_m);
+    try {
+      const supervisor::Supervisor check(setup.config);
+    } catch (const std::invalid_argument& e) {
+      root.fail("supervisor", e.what());
+    }
+    setup.loop.rate_hz = s.control_rate_hz;
+    setup.loop.limiter.current_limit_A =
+        daemon::plant_param(plant_section.value(), "current_limit");
+    setup.loop.sanity.max_displacement_m = 4.0 * clearance_m;
+    setup.motor_accel_hz_per_s = setup.config.speed.max_accel_hz_per_s;
+    if (auto loop = root.optional_object("loop")) {
+      auto& l = setup.loop;
+      l.limiter.current_limit_A =
+          loop->number("current_limit_A", l.limiter.current_limit_A, kPositive);
+      l.limiter.slew_A_per_s = loop->number("slew_A_per_s", l.limiter.slew_A_per_s, kPositive);
+      l.sanity.max_displacement_m =
+          loop->number("max_displacement_m", l.sanity.max_displacement_m, kPositive);
+      l.sanity.stuck_samples = static_cast<std::uint32_t>(
+          loop->integer("stuck_samples", l.sanity.stuck_samples, 0, 1000000));
+      setup.motor_accel_hz_per_s =
+          loop->number("motor_accel_hz_per_s", setup.motor_accel_hz_per_s, kNonNegative);
+      loop->finish();
+    }
+    s.supervised = std::move(setup);
+  } else if (root.has("loop")) {
+    root.fail("loop", "only with \"supervisor\" (the loop's limiter and sanity checks)");
+  }
+
   if (root.has("commands")) {
     auto commands = root.array("commands");
     for (std::size_t i = 0; i < commands.size(); ++i) {
       s.commands.push_back(
           read_command(commands.object(i), *s.plant, s.duration_s,
-                       dynamic_cast<const control::CompensationControl*>(s.controller.get())));
+                       dynamic_cast<const control::CompensationControl*>(s.controller.get()),
+                       s.supervised.has_value()));
     }
     std::stable_sort(s.commands.begin(), s.commands.end(),
                      [](const TimedCommand& a, const TimedCommand& b) { return a.t_s < b.t_s; });
@@ -167,8 +223,12 @@ Scenario load_scenario(const std::string& path) {
 
   if (root.has("faults")) {
     auto faults = root.array("faults");
-    if (faults.size() != 0)
-      faults.fail(0, "fault injection is not available yet: leave faults empty");
+    if (faults.size() != 0 && !s.supervised) {
+      faults.fail(0, "faults need \"supervisor\" (they run through the daemon's loop)");
+    }
+    s.faults =
+        config::read_faults(faults, s.plant->axis_names(), s.duration_s,
+                            dynamic_cast<const plant::UnbalanceStep*>(s.plant.get()) != nullptr);
   }
 
   auto windows = root.array("windows");

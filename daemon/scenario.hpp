@@ -9,6 +9,9 @@
 
 #include "control/controller.hpp"
 #include "control/plant/plant.hpp"
+#include "daemon/fault_spec.hpp"
+#include "daemon/rt_loop.hpp"
+#include "supervisor/config.hpp"
 
 namespace ambd::sim {
 
@@ -29,6 +32,10 @@ enum class CommandKind {
   kDisableCompensation,  ///< drop to PID only (bumpless)
   kCalibrateRunout,      ///< slow-roll runout calibration for duration_s, then use the table
   kSetNotchTheta,        ///< new notch phase theta_rad on every bearing plane
+  // Operator commands to the supervisor (supervised scenarios only; levitate, land and
+  // enable/disable_compensation are operator commands there too).
+  kSetSpeed,  ///< the motor's speed target speed_hz
+  kReset,     ///< faulted -> idle
 };
 
 struct TimedCommand {
@@ -42,6 +49,15 @@ struct TimedCommand {
   double frequency_hz = 0.0;
   double duration_s = 0.0;  ///< calibrate_runout
   double theta_rad = 0.0;   ///< set_notch_theta
+  double speed_hz = 0.0;    ///< set_speed
+};
+
+/// A scenario with "supervisor": the daemon's period (daemon::RtLoop) on a sim rig, the
+/// commands as operator commands (docs/scenario.md, "Supervised runs").
+struct SupervisedSetup {
+  supervisor::SupervisorConfig config;
+  daemon::LoopConfig loop;            ///< limiter and sanity checks (rate: the scenario's)
+  double motor_accel_hz_per_s = 0.0;  ///< the sim motor's limit (default: the supervisor's)
 };
 
 /// Step-response figures of one signal over a window that starts at the step.
@@ -73,6 +89,8 @@ struct Scenario {
   std::vector<SpeedPoint> speed_profile;
   std::vector<TimedCommand> commands;
   std::vector<ReportWindow> windows;
+  std::optional<SupervisedSetup> supervised;  ///< "supervisor" given
+  std::vector<daemon::FaultSpec> faults;      ///< "faults" (supervised runs only)
 
   [[nodiscard]] double control_period_s() const { return 1.0 / control_rate_hz; }
   /// Speed of the profile at t (held constant before the first and after the last point).

@@ -9,6 +9,8 @@
 #include "control/decibel.hpp"
 #include "control/signal_stats.hpp"
 #include "control/spectrum.hpp"
+#include "daemon/report_windows.hpp"
+#include "daemon/supervised_run.hpp"
 
 namespace ambd::sim {
 namespace {
@@ -51,12 +53,6 @@ class ReferenceGenerator {
   AxisArray sine_amplitude_m_{}, sine_frequency_hz_{}, sine_t0_s_{};
 };
 
-struct WindowRecorder {
-  long first_k = 0;
-  long last_k = 0;                           // inclusive
-  std::vector<std::vector<double>> samples;  // per signal
-};
-
 // A sensed displacement this large means the rotor has left any bearing: the run diverged
 // (a plant with a soft or absent touchdown model can otherwise run on to 1e300 m).
 constexpr double kDivergedDisplacement_m = 0.01;
@@ -94,6 +90,7 @@ nlohmann::json runout_json(const control::RunoutTable& t, const plant::Plant& pl
 }  // namespace
 
 SimulationResult run_scenario(Scenario& s) {
+  if (s.supervised) return run_supervised(s);
   SimulationResult res;
   res.scenario = s.name;
   res.control_rate_hz = s.control_rate_hz;
@@ -112,15 +109,7 @@ SimulationResult run_scenario(Scenario& s) {
   for (const auto& n : plant.signal_names()) res.signal_names.push_back(n);
   std::vector<double> row(res.signal_names.size(), 0.0);
 
-  std::vector<WindowRecorder> recorders;
-  for (const auto& w : s.windows) {
-    WindowRecorder r;
-    r.first_k = std::lround(std::ceil(w.from_s * s.control_rate_hz));
-    r.last_k = std::min(steps - 1, std::lround(std::floor(w.to_s * s.control_rate_hz)));
-    r.samples.assign(row.size(), {});
-    for (auto& v : r.samples) v.reserve(static_cast<std::size_t>(r.last_k - r.first_k + 1));
-    recorders.push_back(std::move(r));
-  }
+  WindowRecorders recorders(s, steps, row.size());
 
   ReferenceGenerator reference;
   bool coils_on = false;
@@ -200,6 +189,9 @@ SimulationResult run_scenario(Scenario& s) {
           e.detail["theta_deg"] = c.theta_rad * 180.0 / std::numbers::pi;
           e.detail["accepted"] = compensation->set_notch_theta(c.theta_rad);
           break;
+        case CommandKind::kSetSpeed:  // the loader only accepts these with a supervisor
+        case CommandKind::kReset:
+          break;
       }
       res.events.push_back(std::move(e));
     }
@@ -243,14 +235,13 @@ SimulationResult run_scenario(Scenario& s) {
       slot = command;
     }
 
-    for (auto& r : recorders) {
-      if (k < r.first_k || k > r.last_k) continue;
+    if (recorders.wanted(k)) {
       for (std::size_t a = 0; a < axes; ++a) {
         row[a] = m.displacement_m[a];
         row[axes + a] = command[a];
       }
       plant.signals(std::span<double>(row).subspan(plant_first));
-      for (std::size_t i = 0; i < row.size(); ++i) r.samples[i].push_back(row[i]);
+      recorders.record(k, row, s.speed_hz_at(t));
     }
 
     plant.step(Ts, applied);
@@ -269,44 +260,7 @@ SimulationResult run_scenario(Scenario& s) {
   res.final_state = !res.ok ? "failed" : (coils_on ? "levitated" : "idle");
   if (!res.ok) res.events.push_back({res.sim_time_s, "diverged", {{"reason", res.reason}}});
 
-  for (std::size_t wi = 0; wi < s.windows.size(); ++wi) {
-    const ReportWindow& w = s.windows[wi];
-    const WindowRecorder& r = recorders[wi];
-    WindowResult out;
-    out.name = w.name;
-    out.from_s = w.from_s;
-    out.to_s = w.to_s;
-    out.orders = w.harmonics;
-    // The harmonics' base is the mean speed of the profile over the samples of the window.
-    double speed_sum = 0.0;
-    const long n = r.last_k - r.first_k + 1;
-    for (long j = r.first_k; j <= r.last_k; ++j)
-      speed_sum += s.speed_hz_at(static_cast<double>(j) * Ts);
-    out.rotor_hz = n > 0 ? speed_sum / static_cast<double>(n) : 0.0;
-    for (std::size_t i = 0; i < res.signal_names.size(); ++i) {
-      const auto& x = r.samples[i];
-      const std::string& name = res.signal_names[i];
-      out.peak[name] = control::peak_abs(x);
-      out.rms[name] = control::rms(x);
-      out.mean[name] = control::mean(x);
-      const control::SignalRange extremes = control::range(x);
-      out.min[name] = extremes.min;
-      out.max[name] = extremes.max;
-      if (w.step_response && w.step_response->signal == name) {
-        out.step_spec = w.step_response;
-        out.step =
-            control::step_response_figures(x, Ts, w.step_response->target, w.step_response->band);
-      }
-      if (!w.harmonics.empty()) {
-        const control::HarmonicAmplitudes h =
-            control::harmonics(x, s.control_rate_hz, out.rotor_hz, w.harmonics);
-        for (std::size_t o = 0; o < w.harmonics.size(); ++o) {
-          out.harmonics_db[name][w.harmonics[o]] = control::db(h.components[o].amplitude);
-        }
-      }
-    }
-    res.windows.push_back(std::move(out));
-  }
+  res.windows = recorders.results(s, res.signal_names);
   res.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;
@@ -349,6 +303,7 @@ nlohmann::json to_json(const SimulationResult& r) {
     jw["mean"] = per_signal(w.mean);
     jw["min"] = per_signal(w.min);
     jw["max"] = per_signal(w.max);
+    jw["max_step"] = per_signal(w.max_step);
     if (w.step_spec) {
       const control::StepResponseFigures& f = w.step;
       jw["step_response"] = {{"signal", w.step_spec->signal},
@@ -373,6 +328,7 @@ nlohmann::json to_json(const SimulationResult& r) {
     events.push_back(je);
   }
   j["events"] = events;
+  if (r.supervised) j["supervised"] = supervised_json(*r.supervised);
   return j;
 }
 

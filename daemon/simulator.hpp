@@ -1,6 +1,7 @@
 #pragma once
 // Runs a scenario: plant + controller at the control rate, faster than real time and
 // deterministically, and gathers what the report needs.
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -26,6 +27,7 @@ struct WindowResult {
   std::map<std::string, double> mean;
   std::map<std::string, double> min;
   std::map<std::string, double> max;
+  std::map<std::string, double> max_step;  ///< max |x_k - x_{k-1}| over the window
   /// When the window asks for it (ReportWindow::step_response).
   std::optional<StepResponseSpec> step_spec;
   control::StepResponseFigures step;
@@ -35,6 +37,31 @@ struct Event {
   double t_s = 0.0;
   std::string type;
   nlohmann::json detail = nlohmann::json::object();
+};
+
+/// One contact with the touchdown bearing (supervised runs).
+struct Touchdown {
+  double t_s = 0.0;
+  double radial_speed_m_s = 0.0;  ///< the rotor's radial speed over the period before contact
+  std::string state;              ///< the supervisor's state then
+};
+
+/// What a supervised run adds to the report ("supervised" in docs/scenario.md).
+struct SupervisedSummary {
+  std::string worst_zone = "A";               ///< worst ISO zone judged while levitated
+  std::map<std::string, double> zone_time_s;  ///< time in each zone while levitated
+  double max_displacement_fraction = 0.0;     ///< peak plane radius / clearance, levitated
+  double max_command_step_A = 0.0;            ///< max |i_ref,k - i_ref,k-1|, coils on
+  std::map<std::string, double> max_command_step_A_by_state;  ///< by the state at k
+  std::uint64_t periods = 0;
+  std::uint64_t bad_samples = 0;
+  std::uint64_t non_finite_commands = 0;  ///< raw controller outputs the limiter zeroed
+  std::uint64_t non_finite_applied = 0;   ///< non-finite currents that reached the rig: 0
+  std::uint64_t overruns = 0;
+  std::vector<Touchdown> touchdowns;
+  std::optional<double> diverged_t_s;       ///< the controller's divergence flag first set
+  std::optional<double> fallback_t_s;       ///< the supervisor's compensating -> fallback
+  std::optional<double> fade_complete_t_s;  ///< the harmonic weight reached 0 after it
 };
 
 struct SimulationResult {
@@ -49,9 +76,11 @@ struct SimulationResult {
   std::vector<std::string> signal_names;
   std::vector<WindowResult> windows;
   std::vector<Event> events;
+  std::optional<SupervisedSummary> supervised;
 };
 
-/// Runs the whole scenario. Never throws for a diverging run: it stops and reports !ok.
+/// Runs the whole scenario (a supervised one through run_supervised, supervised_run.hpp).
+/// Never throws for a diverging run: it stops and reports !ok.
 SimulationResult run_scenario(Scenario& scenario);
 
 /// The report as JSON (schema in docs/scenario.md).

@@ -135,4 +135,28 @@ supervisor::SupervisorConfig read_supervisor_config(ObjectReader& section, std::
   return c;
 }
 
+supervisor::SupervisorConfig read_supervisor_value(ObjectReader& root, std::size_t axes,
+                                                   double clearance_m) {
+  if (!root.has("supervisor")) {
+    supervisor::SupervisorConfig c;
+    c.axes = axes;
+    c.min_clearance_m = clearance_m;
+    return c;
+  }
+  const nlohmann::json& value = root.raw("supervisor");
+  if (value.is_string()) {
+    // A file like config/supervisor/supervisor.json: {"description", "supervisor": {...}}.
+    const JsonSource src = load_json_file(daemon::resolve_repo_path(value.get<std::string>()));
+    ObjectReader file(src, src.root, "");
+    (void)file.string("description", "");
+    ObjectReader section = file.object("supervisor");
+    auto c = read_supervisor_config(section, axes, clearance_m);
+    file.finish();
+    return c;
+  }
+  if (!value.is_object()) root.fail("supervisor", "must be an object or the path of a file");
+  ObjectReader section(root.source(), value, "/supervisor");
+  return read_supervisor_config(section, axes, clearance_m);
+}
+
 }  // namespace ambd::config

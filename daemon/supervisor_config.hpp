@@ -18,6 +18,12 @@ namespace ambd::config {
 supervisor::SupervisorConfig read_supervisor_config(ObjectReader& section, std::size_t axes,
                                                     double min_clearance_m);
 
+/// The "supervisor" key of a daemon config or scenario: a section object, or the path of a
+/// file {"description", "supervisor": {...}} (config/supervisor/supervisor.json); absent: the
+/// defaults. Throws ConfigError.
+supervisor::SupervisorConfig read_supervisor_value(ObjectReader& root, std::size_t axes,
+                                                   double min_clearance_m);
+
 /// The points of a theta schedule array (shared by the inline form and schedule files).
 std::vector<supervisor::SchedulePoint> read_theta_schedule(const ArrayReader& points);
 

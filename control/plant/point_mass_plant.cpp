@@ -95,7 +95,7 @@ void PointMassPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept 
 void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
   const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);
-  if (params_.integration == Integration::kExactAwayFromRing &&
+  if (params_.integration == Integration::kExactAwayFromRing && !has_added_unbalance_ &&
       advance_exact(dt_s, ref_x_A, ref_y_A)) {
     return;
   }
@@ -108,7 +108,11 @@ void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) 
   auto derivative = [&](double tau_s, const State& s, State& ds) noexcept {
     const Eigen::Vector2d pos = s.segment<2>(0);
     const Eigen::Vector2d vel = s.segment<2>(2);
-    const Eigen::Vector2d f_u = unbalance_.force_N(phasors_.at(tau_s), omega);
+    const Eigen::Vector2d phasor = phasors_.at(tau_s);
+    const Eigen::Vector2d f_u = has_added_unbalance_
+                                    ? Eigen::Vector2d(unbalance_.force_N(phasor, omega) +
+                                                      added_unbalance_.force_N(phasor, omega))
+                                    : unbalance_.force_N(phasor, omega);
     const ContactForce contact = touchdown_.force(pos, vel, omega);
     ds(0) = s(2);
     ds(1) = s(3);
@@ -155,6 +159,15 @@ bool PointMassPlant::advance_exact(double dt_s, double ref_x_A, double ref_y_A) 
   next(4) = amplifier_.limit_current(next(4));
   next(5) = amplifier_.limit_current(next(5));
   state_ = next;
+  return true;
+}
+
+bool PointMassPlant::set_added_unbalance(double eccentricity_m, double phase_rad) noexcept {
+  if (!(std::isfinite(eccentricity_m) && eccentricity_m >= 0.0 && std::isfinite(phase_rad))) {
+    return false;
+  }
+  added_unbalance_ = Unbalance(UnbalanceParams{params_.mass_kg, eccentricity_m, phase_rad});
+  has_added_unbalance_ = eccentricity_m > 0.0;
   return true;
 }
 

@@ -22,6 +22,7 @@
 #include "control/plant/stage_phasors.hpp"
 #include "control/plant/touchdown_bearing.hpp"
 #include "control/plant/unbalance.hpp"
+#include "control/plant/unbalance_step.hpp"
 
 namespace ambd::plant {
 
@@ -60,7 +61,7 @@ struct PointMassParams {
 /// k_x a + k_i i_a [N], the magnetic force of the bearing on the rotor, positive along +a
 /// (the housing carries the equal and opposite reaction; spectra are the same);
 /// "f_contact_<a>" force of the touchdown ring on the rotor [N].
-class PointMassPlant final : public Plant, public Linearisable {
+class PointMassPlant final : public Plant, public Linearisable, public UnbalanceStep {
  public:
   static constexpr int kStates = 6;
   using State = Eigen::Matrix<double, kStates, 1>;
@@ -94,6 +95,10 @@ class PointMassPlant final : public Plant, public Linearisable {
   /// States [x, y, x', y', i_x, i_y]; inputs i_ref_x, i_ref_y; outputs x, y. Speed-free.
   [[nodiscard]] LinearModel linearised(double speed_hz) const override;
 
+  /// Real-time safe. While an added unbalance is set, every period is integrated by RK4 (the
+  /// exact step's model holds the configured unbalance only).
+  bool set_added_unbalance(double eccentricity_m, double phase_rad) noexcept override;
+
   [[nodiscard]] const State& state() const noexcept { return state_; }
   [[nodiscard]] const PointMassParams& params() const noexcept { return params_; }
   [[nodiscard]] int sub_steps() const noexcept { return rk4_.sub_steps(); }
@@ -109,6 +114,8 @@ class PointMassPlant final : public Plant, public Linearisable {
   Amplifier amplifier_;
   TouchdownBearing touchdown_;
   Unbalance unbalance_;
+  Unbalance added_unbalance_;
+  bool has_added_unbalance_ = false;
   Sensor sensor_;
   RotorKinematics kinematics_;
   Rk4<kStates> rk4_;
