@@ -62,6 +62,7 @@ struct SupervisedSummary {
   std::optional<double> diverged_t_s;       ///< the controller's divergence flag first set
   std::optional<double> fallback_t_s;       ///< the supervisor's compensating -> fallback
   std::optional<double> fade_complete_t_s;  ///< the harmonic weight reached 0 after it
+  std::optional<double> handover_step_A;    ///< the command step in the fallback's first period
 };
 
 struct SimulationResult {

@@ -182,6 +182,7 @@ SimulationResult run_supervised(Scenario& s) {
   State previous_state = State::kIdle;
   long hold_periods = 0;
   double stall_late_s = 0.0;
+  bool was_stalled = false;
   std::array<int, 5> notice_events{};
   std::vector<std::string> zone_names{"A", "B", "C", "D"};
 
@@ -224,6 +225,12 @@ SimulationResult run_supervised(Scenario& s) {
       if (f.kind == daemon::FaultKind::kStall && f.active_at(plant.time_s())) stalled = true;
     }
 
+    if (stalled != was_stalled) {
+      // The injector does not see a stall's periods (none runs): reported here.
+      res.events.push_back(
+          {t, stalled ? "fault_start" : "fault_end", {{"component", "loop"}, {"kind", "stall"}}});
+      was_stalled = stalled;
+    }
     if (hold_periods > 0 || stalled) {
       // A missed deadline (overrun) or a stalled loop: no period runs, the command holds.
       if (hold_periods > 0) --hold_periods;
@@ -306,6 +313,10 @@ SimulationResult run_supervised(Scenario& s) {
         step = std::max(step, std::abs(cmd.current_ref_A[a] - previous_command[a]));
       }
       sum.max_command_step_A = std::max(sum.max_command_step_A, step);
+      if (d.state == State::kFallback && previous_state == State::kCompensating &&
+          !sum.handover_step_A) {
+        sum.handover_step_A = step;
+      }
       double& by_state =
           sum.max_command_step_A_by_state[std::string(supervisor::to_string(d.state))];
       by_state = std::max(by_state, step);
@@ -358,7 +369,6 @@ SimulationResult run_supervised(Scenario& s) {
     }
     previous_state = d.state;
   }
-  (void)previous_state;
   const daemon::LoopStatus& counters = loop.counters();
   sum.bad_samples = counters.bad_samples;
   sum.non_finite_commands = counters.non_finite_commands;
@@ -399,6 +409,7 @@ nlohmann::json supervised_json(const SupervisedSummary& s) {
             {"diverged_t_s", optional(s.diverged_t_s)},
             {"fallback_t_s", optional(s.fallback_t_s)},
             {"fade_complete_t_s", optional(s.fade_complete_t_s)}};
+  j["handover_step_A"] = optional(s.handover_step_A);
   if (s.diverged_t_s && s.fallback_t_s) {
     j["fallback_latency_s"] = *s.fallback_t_s - *s.diverged_t_s;
   }
