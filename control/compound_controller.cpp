@@ -28,6 +28,9 @@ const CompoundControllerParams& checked(const CompoundControllerParams& p) {
   if (!(std::isfinite(p.min_speed_hz) && p.min_speed_hz > 0.0)) {
     throw std::invalid_argument("CompoundController: min_speed_hz must be > 0");
   }
+  if (!(std::isfinite(p.mass_kg) && p.mass_kg >= 0.0)) {
+    throw std::invalid_argument("CompoundController: mass_kg must be finite and >= 0");
+  }
   if (!std::isfinite(p.bearing_mix_own) || !std::isfinite(p.bearing_mix_other)) {
     throw std::invalid_argument("CompoundController: bearing mix must be finite");
   }
@@ -58,6 +61,7 @@ CompoundController::CompoundController(const CompoundControllerParams& params)
             StiffnessCompensation(params.gcm), StiffnessCompensation(params.gcm)},
       table_(params.axes, params.runout_orders),
       estimator_(params.calibration, table_) {
+  if (params.mass_kg > 0.0) identifier_.emplace(params.dt_s, params.mass_kg);
   if (!pid_.set_bias(params.bias_A)) throw std::invalid_argument("CompoundController: bias_A");
   rc_delay_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_delay_s / params.dt_s));
   rc_ramp_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_ramp_s / params.dt_s));
@@ -79,6 +83,8 @@ void CompoundController::reset() noexcept {
   for (RepetitiveController& r : rcs_) r.reset();
   for (NotchDivergenceMonitor& m : monitors_) m.reset();
   estimator_.reset();
+  if (identifier_) identifier_->abort();
+  id_status_.running = false;
   calibrating_ = false;
   fell_back_ = false;
   suspended_ = false;
@@ -110,7 +116,7 @@ void CompoundController::rebase_pid() noexcept {
 }
 
 bool CompoundController::enable_compensation() noexcept {
-  if (calibrating_) return false;
+  if (calibrating_ || identifying()) return false;
   if (!compensating_) {
     reset_parts();
     compensating_ = true;
@@ -131,7 +137,7 @@ void CompoundController::disable_compensation() noexcept {
 }
 
 bool CompoundController::start_runout_calibration() noexcept {
-  if (table_.order_count() == 0) return false;
+  if (table_.order_count() == 0 || identifying()) return false;
   disable_compensation();
   estimator_.reset();
   calibrating_ = true;
@@ -169,6 +175,60 @@ bool CompoundController::set_forgetting(double forgetting) noexcept {
   for (RepetitiveController& r : rcs_) (void)r.set_forgetting(forgetting);
   params_.rc.forgetting = forgetting;
   return true;
+}
+
+std::string_view CompoundController::stiffness_identification_problem(
+    const StiffnessIdentificationRequest& request) const noexcept {
+  if (!identifier_) return "needs the mass a bearing axis carries (design_plant.mass_kg)";
+  if (params_.axes != 2) {
+    return "identifies one bearing plane (2 axes): with two planes the rotor couples them";
+  }
+  if (!(std::isfinite(request.max_deviation) && request.max_deviation >= 0.0)) {
+    return "max_deviation must be finite and >= 0";
+  }
+  return stiffness_test_signal_problem(request.signal, params_.dt_s);
+}
+
+bool CompoundController::start_stiffness_identification(
+    const StiffnessIdentificationRequest& request) noexcept {
+  if (calibrating_ || !stiffness_identification_problem(request).empty()) return false;
+  disable_compensation();
+  if (!identifier_->start(request.signal, params_.axes)) return false;
+  id_request_ = request;
+  id_status_.running = true;
+  return true;
+}
+
+// Each axis's valid estimate replaces its G_cm's values unless it is further from the design
+// values than the request allows.
+void CompoundController::finish_identification() noexcept {
+  const StiffnessIdentifier& id = *identifier_;
+  StiffnessIdentificationStatus& st = id_status_;
+  st.running = false;
+  ++st.completed;
+  st.axes = id.axes();
+  st.frequency_count = id.frequencies_hz().size();
+  for (std::size_t j = 0; j < st.frequency_count; ++j)
+    st.frequencies_hz[j] = id.frequencies_hz()[j];
+  const double tolerance = id_request_.max_deviation;
+  const double kx0 = params_.gcm.k_x_N_m;
+  const double ki0 = params_.gcm.k_i_N_A;
+  for (std::size_t a = 0; a < kMaxAxes; ++a) {
+    st.estimates[a] = a < st.axes ? id.estimate(a) : StiffnessEstimate{};
+    st.adopted[a] = false;
+    const StiffnessEstimate& e = st.estimates[a];
+    const bool plausible = std::abs(e.k_x_N_m - kx0) <= tolerance * std::abs(kx0) &&
+                           std::abs(e.k_i_N_A - ki0) <= tolerance * std::abs(ki0);
+    if (a < st.axes && id_request_.adopt && e.valid && plausible) {
+      st.adopted[a] = gcms_[a].set_stiffness(e.k_x_N_m, e.k_i_N_A);
+    }
+  }
+}
+
+bool CompoundController::set_design_stiffness(std::size_t axis, double k_x_N_m,
+                                              double k_i_N_A) noexcept {
+  if (axis >= params_.axes) return false;
+  return gcms_[axis].set_stiffness(k_x_N_m, k_i_N_A);
 }
 
 bool CompoundController::diverged() const noexcept {
@@ -243,6 +303,14 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
 
   AxisArray u{};
   pid_.step(seen, position_ref_m, u);
+
+  // The identification's test current rides on the PID's command (compensation is off).
+  if (identifying()) {
+    AxisArray injection{};
+    identifier_->step(measurement.displacement_m, measurement.current_A, injection);
+    for (std::size_t a = 0; a < n; ++a) u[a] += injection[a];
+    if (identifier_->done()) finish_identification();
+  }
 
   if (active && parts.gcm) {
     for (std::size_t a = 0; a < n; ++a) {

@@ -47,6 +47,12 @@
 // once any trips (latched until compensation is enabled again). With fallback_on_divergence
 // the controller drops to PID by itself at that sample.
 //
+// Stiffness identification (stiffness_identification.hpp): G_cm cancels the synchronous force
+// only with the plant's k_x / k_i; with design_plant.mass_kg set, start_stiffness_identification
+// injects test currents under the PID (compensation off), solves each axis's k_x and k_i and
+// adopts the valid ones for its G_cm (set_design_stiffness does the same by hand). One bearing
+// plane (2 axes) only: with two planes the rotor couples them and one mass per axis is wrong.
+//
 // Real-time: step() and every command are noexcept and do not allocate. Nothing non-finite
 // leaves: each part rejects non-finite input, and the sum is clamped to the PID's limit.
 #include <array>
@@ -55,6 +61,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "control/adaptive_notch.hpp"
@@ -67,6 +74,8 @@
 #include "control/repetitive_controller.hpp"
 #include "control/runout_calibration.hpp"
 #include "control/stiffness_compensation.hpp"
+#include "control/stiffness_identification.hpp"
+#include "control/stiffness_identification_control.hpp"
 
 namespace ambd::control {
 
@@ -106,10 +115,15 @@ struct CompoundControllerParams {
   /// The RC's gain ramps from 0 to its value over this time after it starts (0 = a step).
   double rc_ramp_s = 0.0;
   double min_speed_hz = 5.0;  ///< compensation is held off below this speed
+  /// The mass one bearing axis carries (one plane: the rotor's) for the stiffness
+  /// identification; 0: no identification.
+  double mass_kg = 0.0;
   bool compensating_at_start = false;
 };
 
-class CompoundController final : public Controller, public CompensationControl {
+class CompoundController final : public Controller,
+                                 public CompensationControl,
+                                 public StiffnessIdentificationControl {
  public:
   /// Throws std::invalid_argument for unusable parameters (each part's own check, and gcm
   /// without anf and rc).
@@ -140,6 +154,22 @@ class CompoundController final : public Controller, public CompensationControl {
   bool set_forgetting(double forgetting) noexcept;
   [[nodiscard]] CompensationStatus compensation_status() const noexcept override;
 
+  [[nodiscard]] std::string_view stiffness_identification_problem(
+      const StiffnessIdentificationRequest& request) const noexcept override;
+  bool start_stiffness_identification(
+      const StiffnessIdentificationRequest& request) noexcept override;
+  [[nodiscard]] const StiffnessIdentificationStatus& stiffness_identification_status()
+      const noexcept override {
+    return id_status_;
+  }
+  /// Real-time safe: the k_x and k_i one axis's stiffness compensation uses from the next step.
+  /// False (nothing changed) for an axis out of range, non-finite values or k_i = 0.
+  bool set_design_stiffness(std::size_t axis, double k_x_N_m, double k_i_N_A) noexcept;
+  [[nodiscard]] const StiffnessCompensation& stiffness_compensation(
+      std::size_t axis) const noexcept {
+    return gcms_[axis];
+  }
+
   /// The health signal: true once a notch-divergence monitor tripped (latched).
   [[nodiscard]] bool diverged() const noexcept;
   [[nodiscard]] bool compensating() const noexcept { return compensating_; }
@@ -165,6 +195,10 @@ class CompoundController final : public Controller, public CompensationControl {
   [[nodiscard]] std::size_t planes() const noexcept { return params_.axes / 2; }
   void reset_parts() noexcept;
   void rebase_pid() noexcept;
+  void finish_identification() noexcept;
+  [[nodiscard]] bool identifying() const noexcept {
+    return identifier_.has_value() && identifier_->running();
+  }
 
   CompoundControllerParams params_;
   PidController pid_;
@@ -174,6 +208,9 @@ class CompoundController final : public Controller, public CompensationControl {
   std::array<StiffnessCompensation, kMaxAxes> gcms_;
   RunoutTable table_;
   RunoutEstimator estimator_;
+  std::optional<StiffnessIdentifier> identifier_;  // with params.mass_kg > 0
+  StiffnessIdentificationRequest id_request_;
+  StiffnessIdentificationStatus id_status_;
 
   bool compensating_ = false;
   bool suspended_ = false;

@@ -36,6 +36,16 @@ void StiffnessCompensation::reset() noexcept {
   target_A_ = 0.0;
 }
 
+bool StiffnessCompensation::set_stiffness(double k_x_N_m, double k_i_N_A) noexcept {
+  if (!std::isfinite(k_x_N_m) || !std::isfinite(k_i_N_A) || k_i_N_A == 0.0) return false;
+  const double ratio = k_x_N_m / k_i_N_A;
+  if (!std::isfinite(ratio)) return false;
+  params_.k_x_N_m = k_x_N_m;
+  params_.k_i_N_A = k_i_N_A;
+  ratio_A_per_m_ = ratio;
+  return true;
+}
+
 double StiffnessCompensation::step(double x_hat_m, double current_A, double omega_rad_s) noexcept {
   if (!std::isfinite(x_hat_m) || !std::isfinite(current_A) || !std::isfinite(omega_rad_s)) {
     ++rejected_;

@@ -53,6 +53,10 @@ class StiffnessCompensation {
   double step(double x_hat_m, double current_A, double omega_rad_s) noexcept;
   /// Real-time safe.
   void reset() noexcept;
+  /// Real-time safe: new k_x and k_i (e.g. identified on line, stiffness_identification.hpp),
+  /// used from the next step; the state is kept. False (nothing changed) unless both are
+  /// finite and k_i is non-zero.
+  bool set_stiffness(double k_x_N_m, double k_i_N_A) noexcept;
 
   [[nodiscard]] const StiffnessCompensationParams& params() const noexcept { return params_; }
   [[nodiscard]] double target_A() const noexcept { return target_A_; }

@@ -126,6 +126,7 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
     auto plant = section.object("design_plant");
     p.gcm.k_x_N_m = plant.number("k_x_N_m", Range{0.0, 1e10});
     p.gcm.k_i_N_A = plant.number("k_i_N_A", Range{1e-3, 1e6});
+    p.mass_kg = plant.number("mass_kg", 0.0, Range{0.0, 1e6});
     p.amplifier_bandwidth_rad_s = plant.number("amplifier_bandwidth_rad_s", 0.0, Range{0.0, 1e7});
     p.current_loop_delay_s =
         plant.number("current_loop_delay_samples", 1.5, Range{0.0, 16.0}) * dt_s;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "control/compensation_control.hpp"
+#include "control/stiffness_identification_control.hpp"
 
 #include "control/decoupled_lqr_controller.hpp"
 #include "daemon/controller_factory.hpp"
@@ -36,11 +37,42 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
                           const control::CompensationControl* compensation) {
   TimedCommand c;
   c.t_s = r.number("t_s", config::Range{0.0, duration_s});
-  c.name =
-      r.choice("command", {"levitate", "land", "reference", "reference_sine", "enable_compensation",
-                           "disable_compensation", "calibrate_runout", "set_notch_theta"});
-  if (c.name == "enable_compensation" || c.name == "disable_compensation" ||
-      c.name == "calibrate_runout" || c.name == "set_notch_theta") {
+  c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine",
+                                "enable_compensation", "disable_compensation", "calibrate_runout",
+                                "set_notch_theta", "identify_stiffness"});
+  if (c.name == "identify_stiffness") {
+    const auto* identification =
+        dynamic_cast<const control::StiffnessIdentificationControl*>(compensation);
+    if (identification == nullptr) {
+      r.fail("command", "needs a controller with stiffness identification (kind \"compound\")");
+    }
+    c.kind = CommandKind::kIdentifyStiffness;
+    control::StiffnessIdentificationRequest& q = c.identification;
+    if (r.has("frequencies_hz")) {
+      auto f = r.array("frequencies_hz");
+      if (f.size() < 2 || f.size() > control::kMaxTestFrequencies) {
+        f.fail_here("needs 2 to 4 test frequencies");
+      }
+      q.signal.frequency_count = f.size();
+      for (std::size_t i = 0; i < f.size(); ++i)
+        q.signal.frequencies_hz[i] = f.number(i, kPositive);
+    }
+    q.signal.amplitude_A = r.number("amplitude_A", q.signal.amplitude_A, kPositive);
+    q.signal.settle_s = r.number("settle_s", q.signal.settle_s, kNonNegative);
+    q.signal.window_s = r.number("window_s", q.signal.window_s, kPositive);
+    q.signal.taper_s = r.number("taper_s", q.signal.taper_s, kNonNegative);
+    q.signal.max_phase_residual_rad =
+        r.number("max_phase_residual_deg",
+                 q.signal.max_phase_residual_rad * 180.0 / std::numbers::pi, kPositive) *
+        std::numbers::pi / 180.0;
+    q.adopt = r.boolean("adopt", q.adopt);
+    q.max_deviation = r.number("max_deviation", q.max_deviation, kNonNegative);
+    if (const std::string_view why = identification->stiffness_identification_problem(q);
+        !why.empty()) {
+      r.fail("command", "identify_stiffness: " + std::string(why));
+    }
+  } else if (c.name == "enable_compensation" || c.name == "disable_compensation" ||
+             c.name == "calibrate_runout" || c.name == "set_notch_theta") {
     if (compensation == nullptr) {
       r.fail("command", "needs a controller with harmonic compensation (kind \"compound\")");
     }

@@ -9,6 +9,7 @@
 
 #include "control/controller.hpp"
 #include "control/plant/plant.hpp"
+#include "control/stiffness_identification_control.hpp"
 
 namespace ambd::sim {
 
@@ -29,6 +30,9 @@ enum class CommandKind {
   kDisableCompensation,  ///< drop to PID only (bumpless)
   kCalibrateRunout,      ///< slow-roll runout calibration for duration_s, then use the table
   kSetNotchTheta,        ///< new notch phase theta_rad on every bearing plane
+  /// Test currents under the PID, then k_x and k_i per axis (control::StiffnessIdentification-
+  /// Control); the controller adopts them for its stiffness compensation.
+  kIdentifyStiffness,
 };
 
 struct TimedCommand {
@@ -40,8 +44,9 @@ struct TimedCommand {
   double value_m = 0.0;      ///< reference
   double amplitude_m = 0.0;  ///< reference_sine
   double frequency_hz = 0.0;
-  double duration_s = 0.0;  ///< calibrate_runout
-  double theta_rad = 0.0;   ///< set_notch_theta
+  double duration_s = 0.0;                                 ///< calibrate_runout
+  double theta_rad = 0.0;                                  ///< set_notch_theta
+  control::StiffnessIdentificationRequest identification;  ///< identify_stiffness
 };
 
 /// Step-response figures of one signal over a window that starts at the step.

@@ -9,6 +9,7 @@
 #include "control/decibel.hpp"
 #include "control/signal_stats.hpp"
 #include "control/spectrum.hpp"
+#include "control/stiffness_identification_control.hpp"
 
 namespace ambd::sim {
 namespace {
@@ -91,6 +92,24 @@ nlohmann::json runout_json(const control::RunoutTable& t, const plant::Plant& pl
   return {{"axes", names}, {"per_axis", per_axis}};
 }
 
+nlohmann::json identification_json(const control::StiffnessIdentificationStatus& st,
+                                   const plant::Plant& plant) {
+  nlohmann::json axes = nlohmann::json::array();
+  for (std::size_t a = 0; a < st.axes; ++a) {
+    const control::StiffnessEstimate& e = st.estimates[a];
+    axes.push_back({{"axis", plant.axis_names()[a]},
+                    {"valid", e.valid},
+                    {"adopted", st.adopted[a]},
+                    {"k_x_N_m", e.k_x_N_m},
+                    {"k_i_N_A", e.k_i_N_A},
+                    {"phase_residual_deg", e.phase_residual_rad * 180.0 / std::numbers::pi},
+                    {"min_displacement_m", e.min_displacement_m}});
+  }
+  nlohmann::json f = nlohmann::json::array();
+  for (std::size_t j = 0; j < st.frequency_count; ++j) f.push_back(st.frequencies_hz[j]);
+  return {{"frequencies_hz", f}, {"axes", axes}};
+}
+
 }  // namespace
 
 SimulationResult run_scenario(Scenario& s) {
@@ -137,6 +156,9 @@ SimulationResult run_scenario(Scenario& s) {
   control::CompensationStatus status_seen{};
   if (compensation != nullptr) status_seen = compensation->compensation_status();
   double calibration_end_s = -1.0;
+  auto* identification = dynamic_cast<control::StiffnessIdentificationControl*>(&controller);
+  std::uint64_t identifications_seen =
+      identification != nullptr ? identification->stiffness_identification_status().completed : 0;
   res.final_state = "idle";
 
   long k = 0;
@@ -200,6 +222,9 @@ SimulationResult run_scenario(Scenario& s) {
           e.detail["theta_deg"] = c.theta_rad * 180.0 / std::numbers::pi;
           e.detail["accepted"] = compensation->set_notch_theta(c.theta_rad);
           break;
+        case CommandKind::kIdentifyStiffness:  // the loader checked the controller
+          e.detail["accepted"] = identification->start_stiffness_identification(c.identification);
+          break;
       }
       res.events.push_back(std::move(e));
     }
@@ -220,6 +245,13 @@ SimulationResult run_scenario(Scenario& s) {
     const AxisArray ref = reference.at(t);
     AxisArray command{};
     if (coils_on) controller.step(m, ref, command);
+    if (identification != nullptr &&
+        identification->stiffness_identification_status().completed != identifications_seen) {
+      const control::StiffnessIdentificationStatus& st =
+          identification->stiffness_identification_status();
+      identifications_seen = st.completed;
+      res.events.push_back({t, "stiffness_identified", identification_json(st, plant)});
+    }
     if (compensation != nullptr) {
       const control::CompensationStatus st = compensation->compensation_status();
       if (!(st == status_seen)) {

@@ -110,6 +110,39 @@ def convergence(report, signal, reference):
     return out
 
 
+# Robustness scenarios beyond the first ones: the other stiffness sign combinations, with noise,
+# and the worst ratio without identification (the "before").
+ROBUSTNESS_EXTRA = ["paper_a_compound_200hz_kx_minus20_ki_plus20",
+                    "paper_a_compound_200hz_plant_minus20",
+                    "paper_a_compound_200hz_kx_plus20_ki_minus20_noise",
+                    "paper_a_compound_200hz_kx_minus20_ki_plus20_noise",
+                    "paper_a_compound_200hz_kx_plus20_ki_minus20_design_values"]
+ROBUSTNESS = ["paper_a_compound_200hz", "paper_a_compound_200hz_noise",
+              "paper_a_compound_200hz_kx_plus20_ki_minus20_design_values",
+              "paper_a_compound_200hz_plant_plus20", "paper_a_compound_200hz_kx_plus20",
+              "paper_a_compound_200hz_kx_plus20_ki_minus20",
+              "paper_a_compound_200hz_kx_minus20_ki_plus20",
+              "paper_a_compound_200hz_plant_minus20",
+              "paper_a_compound_200hz_kx_plus20_ki_minus20_noise",
+              "paper_a_compound_200hz_kx_minus20_ki_plus20_noise"]
+
+
+def plant_stiffness(name):
+    """The scenario's plant k_x, k_i (overrides, else paper A's Table 1 values)."""
+    with open(os.path.join(REPO, "config", "scenarios", name + ".json")) as f:
+        o = json.load(f)["plant"].get("overrides", {})
+    return o.get("k_x", 2.8e6), o.get("k_i", 416.0)
+
+
+def identified(report):
+    """The x axis's identified (k_x, k_i, adopted), or None without an identification."""
+    for e in report["events"]:
+        if e["type"] == "stiffness_identified":
+            a = e["axes"][0]
+            return a["k_x_N_m"], a["k_i_N_A"], a["adopted"]
+    return None
+
+
 def fmt(v, digits=1):
     return "–" if v is None else ("%.*f" % (digits, v))
 
@@ -198,7 +231,7 @@ def main():
              "paper_a_compound_200hz_paper_gains", "paper_a_compound_200hz_noise",
              "paper_a_compound_200hz_plant_plus20", "paper_a_compound_200hz_kx_plus20",
              "paper_a_compound_200hz_kx_plus20_ki_minus20", "model_c_pid_200hz",
-             "model_c_compound_200hz"]
+             "model_c_compound_200hz"] + ROBUSTNESS_EXTRA
     with tempfile.TemporaryDirectory() as tmp:
         r = {n: simulate(ambd, n + ".json", tmp) for n in names}
 
@@ -246,26 +279,33 @@ def main():
              " the 1 s before switching on. Plant stiffnesses off: the controller keeps its"
              " design values (`design_plant`), the plant is overridden.")
     L.append("")
-    L.append("| scenario | PID only force 1x / 3x / 5x | compound force 1x / 3x / 5x |"
+    L.append("| scenario | plant k_x / k_i vs design | identified k_x / k_i (x axis) error |"
+             " PID only force 1x / 3x / 5x | compound force 1x / 3x / 5x |"
              " below PID only [dB] | within %g dB of final after [s] |" % SETTLE_DB)
-    L.append("|---|---|---|---|---|")
-    for name in ("paper_a_compound_200hz", "paper_a_compound_200hz_noise",
-                 "paper_a_compound_200hz_plant_plus20", "paper_a_compound_200hz_kx_plus20",
-                 "paper_a_compound_200hz_kx_plus20_ki_minus20"):
+    L.append("|---|---|---|---|---|---|---|")
+    for name in ROBUSTNESS:
         rep = r[name]
         ref = levels(rep, "pid", "f_x")
         fin = levels(rep, "final", "f_x")
-        conv = "(noise-limited windows)" if name.endswith("noise") else triple(
+        kx, ki = plant_stiffness(name)
+        ident = identified(rep)
+        id_txt = "none (design values)" if ident is None else "%+.2f %% / %+.2f %%%s" % (
+            100.0 * (ident[0] / kx - 1.0), 100.0 * (ident[1] / ki - 1.0),
+            "" if ident[2] else ", not adopted")
+        conv = "(noise-limited windows)" if "noise" in name else triple(
             tuple(c[0] for c in convergence(rep, "f_x", ref)), 2)
-        L.append("| `%s` | %s | %s | %s | %s |" % (name, triple(ref), triple(fin),
-                                                  triple(diff(ref, fin)), conv))
+        L.append("| `%s` | %+.0f %% / %+.0f %% | %s | %s | %s | %s | %s |" % (
+            name, 100.0 * (kx / 2.8e6 - 1.0), 100.0 * (ki / 416.0 - 1.0), id_txt, triple(ref),
+            triple(fin), triple(diff(ref, fin)), conv))
     L.append("")
-    L.append("With k_x and k_i both 20 % off their ratio is unchanged and so is the stiffness"
-             " compensation. With the ratio off by rho = (k_x/k_i)_plant / (k_x/k_i)_design the"
-             " compensation leaves (1 - 1/rho) of the displacement-stiffness force: rho = 1.2"
-             " (k_x +20 %) leaves 1/6 of k_x x(1x), about 40 dB below PID only; rho = 1.5 (k_x"
-             " +20 %, k_i -20 %) leaves 1/3, about 31 dB. No controller that knows only the"
-             " design values can do better: the synchronous force is not measured.")
+    L.append("With the design values the stiffness compensation leaves (1 - 1/rho) of the"
+             " displacement-stiffness force, rho = (k_x/k_i)_plant / (k_x/k_i)_design: for k_x"
+             " +20 % and k_i -20 % (rho = 1.5, the `_design_values` row) a third of k_x x(1x),"
+             " about 31 dB below PID only; the synchronous force is not measured, so no loop can"
+             " correct the ratio. Every other off-design row identifies k_x and k_i on line first"
+             " (`identify_stiffness` at 200 Hz under PID, 5.0-5.45 s: 50 mA test currents at"
+             " 23.3 and 83.3 Hz, `docs/controller.md`) and adopts them; the PID-only reference is"
+             " read after it. Noise rows: 0.05 um and 2 mA rms sensor noise, 1 s windows.")
     L.append("")
     L.append("## Model C (4-DOF rotor, two bearing planes), 200 Hz")
     L.append("")

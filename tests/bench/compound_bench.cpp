@@ -11,36 +11,21 @@
 #include "control/compound_controller.hpp"
 #include "control/pid.hpp"
 
+#include "../unit/paper_a_compound_params.hpp"
+
 namespace ambd::control {
 namespace {
 
 constexpr double kTs = 1e-4;
 
 CompoundControllerParams four_axis_params() {
-  CompoundControllerParams p;
+  CompoundControllerParams p = test::paper_a_compound_params();
   p.axes = 4;
-  p.dt_s = kTs;
-  p.pid = from_discrete_paper_a({.kp = 1.5,
-                                 .ki = 0.001,
-                                 .kd = 35.0,
-                                 .alpha = 0.005,
-                                 .ts_s = kTs,
-                                 .input_cu_per_m = 4e4,
-                                 .output_A_per_cu = 0.5});
-  p.pid.output_limit_A = 4.0;
-  p.rc.gain_A_per_A = 0.0101;
-  p.rc.lead_samples = 4.5;
-  p.rc.forgetting = 0.9995;
-  p.rc.q_corner_rad_s = 4e4;
-  p.rc.q_order = 2;
-  p.notch.eps_rad_s = 100.0;
-  p.notch.theta_rad = -55.0 * std::numbers::pi / 180.0;
-  p.gcm_feedforward = true;
-  p.amplifier_bandwidth_rad_s = 3640.0;
   p.bearing_mix_own = 0.5 * (1.0 + 0.123 / 0.168);
   p.bearing_mix_other = 0.5 * (1.0 - 0.123 / 0.168);
   p.monitor.amplitude_limit = 1e-3;
   p.rc_delay_s = 0.0;
+  p.rc_ramp_s = 0.0;
   p.rc_forgetting_1x = 0.99;
   // The measured signals are not a closed loop (the current does not follow the command), so
   // the notch may drift: keep compensating, the cost of the compensating step is what counts.

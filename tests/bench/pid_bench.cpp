@@ -6,21 +6,15 @@
 #include "control/pid.hpp"
 #include "control/pid_controller.hpp"
 
+#include "../unit/paper_a_compound_params.hpp"
+
 namespace ambd::control {
 namespace {
 
 constexpr double kTs = 1e-4;
 
 PidGains paper_a_gains() {
-  PidGains g = from_discrete_paper_a({.kp = 1.5,
-                                      .ki = 0.001,
-                                      .kd = 35.0,
-                                      .alpha = 0.005,
-                                      .ts_s = kTs,
-                                      .input_cu_per_m = 4e4,
-                                      .output_A_per_cu = 0.5});
-  g.output_limit_A = 4.0;
-  return g;
+  return test::paper_a_pid_gains();
 }
 
 void BM_PidStep(benchmark::State& state) {

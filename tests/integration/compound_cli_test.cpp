@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "harmonic_report.hpp"
 
 namespace {
 
@@ -41,41 +42,11 @@ nlohmann::json simulate(const std::string& scenario_path, const std::string& tag
   return read_json(out);
 }
 
-const char* const kOrders[] = {"1", "3", "5"};
-
-double level(const nlohmann::json& rep, const std::string& window, const std::string& signal,
-             const char* order) {
-  return rep.at("windows").at(window).at("harmonics_db").at(signal).at(order).get<double>();
-}
-
-double enable_time(const nlohmann::json& rep) {
-  for (const auto& e : rep.at("events")) {
-    if (e.at("type") == "command" && e.at("command") == "enable_compensation") {
-      return e.at("t_s").get<double>();
-    }
-  }
-  return -1.0;
-}
-
-// The convergence series "conv_NNN", in time order: (window end, level) of one harmonic.
-std::vector<std::pair<double, double>> series(const nlohmann::json& rep, const std::string& signal,
-                                              const char* order) {
-  std::vector<std::pair<double, double>> out;
-  for (const auto& [name, w] : rep.at("windows").items()) {
-    if (name.rfind("conv_", 0) != 0) continue;
-    out.emplace_back(w.at("to_s").get<double>(),
-                     w.at("harmonics_db").at(signal).at(order).get<double>());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-// End of the first window after which every window's level is <= bound.
-double held_after(const std::vector<std::pair<double, double>>& s, double bound) {
-  std::size_t j = s.size();
-  while (j > 0 && s[j - 1].second <= bound) --j;
-  return j < s.size() ? s[j].first : 1e9;
-}
+const auto& kOrders = ambd::test::kForceOrders;
+using ambd::test::enable_time;
+using ambd::test::held_after;
+using ambd::test::level;
+using ambd::test::series;
 
 TEST(CompoundCli, PaperA200HzForceHarmonicsFortyDbBelowPidWithinHalfASecond) {
   const nlohmann::json rep = simulate(repo("config/scenarios/paper_a_compound_200hz.json"), "c200");

@@ -16,6 +16,7 @@
 
 #include "allocation_counter.hpp"
 #include "control/plant/point_mass_plant.hpp"
+#include "paper_a_compound_params.hpp"
 
 namespace ambd::control {
 namespace {
@@ -32,31 +33,7 @@ plant::PointMassParams paper_a_plant(bool noise = false) {
 }
 
 CompoundControllerParams paper_a_compound() {
-  CompoundControllerParams p;
-  p.axes = 2;
-  p.dt_s = kTs;
-  p.pid = from_discrete_paper_a({.kp = 1.5,
-                                 .ki = 0.001,
-                                 .kd = 35.0,
-                                 .alpha = 0.005,
-                                 .ts_s = kTs,
-                                 .input_cu_per_m = 4e4,
-                                 .output_A_per_cu = 0.5});
-  p.pid.output_limit_A = 4.0;
-  p.rc.gain_A_per_A = 0.0101;
-  p.rc.lead_samples = 4.5;
-  p.rc.forgetting = 0.9995;
-  p.rc.q_corner_rad_s = 4e4;
-  p.rc.q_order = 2;
-  p.notch.eps_rad_s = 100.0;
-  p.notch.theta_rad = -55.0 * kPi / 180.0;
-  p.gcm_feedforward = true;
-  p.amplifier_bandwidth_rad_s = 3640.0;
-  p.monitor.drift_floor_per_s = 2e-6;
-  p.monitor.amplitude_limit = 10e-6;
-  p.rc_delay_s = 0.03;
-  p.rc_ramp_s = 0.05;
-  return p;
+  return test::paper_a_compound_params();
 }
 
 // Plant + controller as ambd simulate runs them.

@@ -23,6 +23,16 @@ TEST(StiffnessCompensation, DirectFormCancelsTheDisplacementStiffnessForce) {
   EXPECT_NEAR(2.8e6 * x + 416.0 * half.step(x, 0.0, 1257.0), 0.5 * 2.8e6 * x, 1e-12);
 }
 
+TEST(StiffnessCompensation, NewStiffnessCancelsTheForceOfThatPlant) {
+  StiffnessCompensation g({kTs, 2.8e6, 416.0, 1.0, StiffnessCompensationForm::kDirect});
+  ASSERT_TRUE(g.set_stiffness(3.36e6, 332.8));  // identified: k_x +20 %, k_i -20 %
+  const double x = 1.3e-6;
+  EXPECT_NEAR(3.36e6 * x + 332.8 * g.step(x, 0.0, 1257.0), 0.0, 1e-12);
+  EXPECT_FALSE(g.set_stiffness(3e6, 0.0));
+  EXPECT_FALSE(g.set_stiffness(NAN, 400.0));
+  EXPECT_EQ(g.params().k_i_N_A, 332.8);  // unchanged by the refused ones
+}
+
 // The synchronous force error's envelope over [t0, t1), with an ideal current loop one sample
 // behind the target (i = the previous target): f = k_x x + k_i i.
 struct IdealLoop {
