@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "control/compensation_control.hpp"
+#include "control/stiffness_identification_control.hpp"
 
 #include "control/decoupled_lqr_controller.hpp"
 #include "control/plant/unbalance_step.hpp"
@@ -42,17 +43,18 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
   c.t_s = r.number("t_s", config::Range{0.0, duration_s});
   c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine",
                                 "enable_compensation", "disable_compensation", "calibrate_runout",
-                                "set_notch_theta", "set_speed", "reset"});
+                                "set_notch_theta", "set_speed", "reset", "identify_stiffness"});
   const bool operator_only = c.name == "set_speed" || c.name == "reset";
   const bool unsupervised_only =
-      c.name == "reference" || c.name == "reference_sine" || c.name == "set_notch_theta";
+      c.name == "reference" || c.name == "reference_sine" || c.name == "set_notch_theta" ||
+      c.name == "identify_stiffness";
   if (operator_only && !supervised) {
     r.fail("command", "\"" + c.name + "\" is an operator command: needs \"supervisor\"");
   }
   if (unsupervised_only && supervised) {
     r.fail("command", "\"" + c.name +
-                          "\" is not available with a supervisor (it owns the reference and "
-                          "schedules theta: give it a schedule file instead)");
+                          "\" is not available with a supervisor (it owns the reference, the "
+                          "controller's modes and theta: give it a schedule file instead)");
   }
   if (c.name == "set_speed") {
     c.kind = CommandKind::kSetSpeed;
@@ -62,6 +64,37 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
   } else if (supervised && (c.name == "levitate" || c.name == "land")) {
     // The supervisor's config has the ramps.
     c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;
+  } else if (c.name == "identify_stiffness") {
+    const auto* identification =
+        dynamic_cast<const control::StiffnessIdentificationControl*>(compensation);
+    if (identification == nullptr) {
+      r.fail("command", "needs a controller with stiffness identification (kind \"compound\")");
+    }
+    c.kind = CommandKind::kIdentifyStiffness;
+    control::StiffnessIdentificationRequest& q = c.identification;
+    if (r.has("frequencies_hz")) {
+      auto f = r.array("frequencies_hz");
+      if (f.size() < 2 || f.size() > control::kMaxTestFrequencies) {
+        f.fail_here("needs 2 to 4 test frequencies");
+      }
+      q.signal.frequency_count = f.size();
+      for (std::size_t i = 0; i < f.size(); ++i)
+        q.signal.frequencies_hz[i] = f.number(i, kPositive);
+    }
+    q.signal.amplitude_A = r.number("amplitude_A", q.signal.amplitude_A, kPositive);
+    q.signal.settle_s = r.number("settle_s", q.signal.settle_s, kNonNegative);
+    q.signal.window_s = r.number("window_s", q.signal.window_s, kPositive);
+    q.signal.taper_s = r.number("taper_s", q.signal.taper_s, kNonNegative);
+    q.signal.max_phase_residual_rad =
+        r.number("max_phase_residual_deg",
+                 q.signal.max_phase_residual_rad * 180.0 / std::numbers::pi, kPositive) *
+        std::numbers::pi / 180.0;
+    q.adopt = r.boolean("adopt", q.adopt);
+    q.max_deviation = r.number("max_deviation", q.max_deviation, kNonNegative);
+    if (const std::string_view why = identification->stiffness_identification_problem(q);
+        !why.empty()) {
+      r.fail("command", "identify_stiffness: " + std::string(why));
+    }
   } else if (c.name == "enable_compensation" || c.name == "disable_compensation" ||
              c.name == "calibrate_runout" || c.name == "set_notch_theta") {
     if (compensation == nullptr) {

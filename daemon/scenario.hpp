@@ -9,6 +9,7 @@
 
 #include "control/controller.hpp"
 #include "control/plant/plant.hpp"
+#include "control/stiffness_identification_control.hpp"
 #include "daemon/fault_spec.hpp"
 #include "daemon/rt_loop.hpp"
 #include "supervisor/config.hpp"
@@ -32,6 +33,9 @@ enum class CommandKind {
   kDisableCompensation,  ///< drop to PID only (bumpless)
   kCalibrateRunout,      ///< slow-roll runout calibration for duration_s, then use the table
   kSetNotchTheta,        ///< new notch phase theta_rad on every bearing plane
+  /// Test currents under the PID, then k_x and k_i per axis (control::StiffnessIdentification-
+  /// Control); the controller adopts them for its stiffness compensation.
+  kIdentifyStiffness,
   // Operator commands to the supervisor (supervised scenarios only; levitate, land and
   // enable/disable_compensation are operator commands there too).
   kSetSpeed,  ///< the motor's speed target speed_hz
@@ -47,9 +51,10 @@ struct TimedCommand {
   double value_m = 0.0;      ///< reference
   double amplitude_m = 0.0;  ///< reference_sine
   double frequency_hz = 0.0;
-  double duration_s = 0.0;  ///< calibrate_runout
-  double theta_rad = 0.0;   ///< set_notch_theta
-  double speed_hz = 0.0;    ///< set_speed
+  double duration_s = 0.0;                                 ///< calibrate_runout
+  double theta_rad = 0.0;                                  ///< set_notch_theta
+  double speed_hz = 0.0;                                   ///< set_speed
+  control::StiffnessIdentificationRequest identification;  ///< identify_stiffness
 };
 
 /// A scenario with "supervisor": the daemon's period (daemon::RtLoop) on a sim rig, the
