@@ -13,6 +13,7 @@
 #include "control/decoupled_lqr_controller.hpp"
 #include "control/pid.hpp"
 #include "control/pid_controller.hpp"
+#include "daemon/generalized_notch_factory.hpp"
 #include "daemon/plant_factory.hpp"
 #include "daemon/plant_params.hpp"
 
@@ -320,12 +321,16 @@ std::unique_ptr<control::Controller> make_decoupled_lqr(ObjectReader& section,
 std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std::size_t axes,
                                                      double control_period_s) {
   skip_documentation(section);
-  const std::string kind = section.choice("kind", {"pid", "compound", "decoupled_lqr"});
+  const std::string kind =
+      section.choice("kind", {"pid", "compound", "decoupled_lqr", "generalized_notch"});
   if (kind == "compound") return make_compound(section, axes, control_period_s);
   auto pid_section = section.object("pid");
   const control::PidGains gains = read_pid_gains(pid_section, control_period_s);
   pid_section.finish();
   if (kind == "decoupled_lqr") return make_decoupled_lqr(section, gains, axes, control_period_s);
+  if (kind == "generalized_notch") {
+    return make_generalized_notch(section, gains, read_bias(section, axes), axes, control_period_s);
+  }
   auto controller = std::make_unique<control::PidController>(axes, gains, control_period_s);
   (void)controller->set_bias(read_bias(section, axes));
   return controller;
