@@ -21,6 +21,12 @@ ORDERS = ("1", "3", "5")
 GOAL_DB = 40.0       # each force harmonic at least this far below PID only
 SETTLE_DB = 3.0      # "converged": the level stays within this of its final level
 DEADLINE_S = 0.5     # ... this long after compensation is switched on
+# The generalized notch filter is a pure integrator at each harmonic: in the noise-free linear
+# model it cancels a harmonic down to the double-precision floor (about -300 dB). Levels below
+# SHOW_FLOOR_DB are shown as such, and a final level below SETTLE_FLOOR_DB counts as that for
+# "within SETTLE_DB of final" (a floor no physical rig reaches; the existing rows are above it).
+SHOW_FLOOR_DB = -150.0
+SETTLE_FLOOR_DB = -100.0
 
 # Paper A (Li et al. 2024), Figs. 10-11 and Tables 2-3, in dB of an unstated reference (its
 # force axis is not in N: model-check/REPORT.md A4). Compare reductions, not levels.
@@ -97,7 +103,7 @@ def convergence(report, signal, reference):
     out = []
     for k, o in enumerate(ORDERS):
         lev = [w["harmonics_db"][signal][o] for w in ws]
-        final = lev[-1]
+        final = max(lev[-1], SETTLE_FLOOR_DB)
 
         def settle(ok):
             j = len(lev)
@@ -111,18 +117,34 @@ def convergence(report, signal, reference):
 
 
 def fmt(v, digits=1):
+    if isinstance(v, str):
+        return v
     return "–" if v is None else ("%.*f" % (digits, v))
 
 
+def floored(v):
+    return "< %.0f" % SHOW_FLOOR_DB if (not isinstance(v, str) and v is not None
+                                       and v < SHOW_FLOOR_DB) else v
+
+
 def triple(values, digits=1):
-    return " / ".join(fmt(v, digits) for v in values)
+    return " / ".join(fmt(floored(v), digits) for v in values)
 
 
 def diff(a, b):
-    return tuple(None if (x is None or y is None) else x - y for x, y in zip(a, b))
+    """a - b per order; where b is below SHOW_FLOOR_DB, the bound "> a - floor"."""
+    out = []
+    for x, y in zip(a, b):
+        if x is None or y is None:
+            out.append(None)
+        elif y < SHOW_FLOOR_DB:
+            out.append("> %.0f" % (x - SHOW_FLOOR_DB))
+        else:
+            out.append(x - y)
+    return tuple(out)
 
 
-def sequence_table(hz, pid, rc, comp, paper_gains, lines):
+def sequence_table(hz, pid, rc, comp, paper_gains, lines, gnf=()):
     p = PAPER[hz]
     ref_i = levels(comp, "pid", "i_x")
     ref_f = levels(comp, "pid", "f_x")
@@ -143,6 +165,9 @@ def sequence_table(hz, pid, rc, comp, paper_gains, lines):
                      " after switching on)" % hz, levels(paper_gains, "final", "i_x"),
                      levels(paper_gains, "final", "f_x"),
                      diff(levels(paper_gains, "pid", "f_x"), levels(paper_gains, "final", "f_x"))))
+    for label, rep_ in gnf:
+        rows.append((label, levels(rep_, "final", "i_x"), levels(rep_, "final", "f_x"),
+                     diff(levels(rep_, "pid", "f_x"), levels(rep_, "final", "f_x"))))
     for name, i, f, red in rows:
         lines.append("| %s | %s | %s | %s |" % (name, triple(i), triple(f),
                                                triple(red) if red else ""))
@@ -185,6 +210,46 @@ def convergence_table(rows, lines):
     lines.append("")
 
 
+def fallback_note(report):
+    """", fell back to PID at t = X s" if the controller dropped its compensation, else ""."""
+    for e in report["events"]:
+        if e["type"] == "fallback_to_pid":
+            return ", fell back to PID at t = %.2f s" % e["t_s"]
+    return ""
+
+
+def gnf_comparison(r, lines):
+    """Herzog's generalized notch filter beside the compound controller, scenario by scenario."""
+    lines.append("| scenario pair | signal | method | current below PID only 1x / 3x / 5x [dB] |"
+                 " force below PID only 1x / 3x / 5x [dB] | %g dB force goal held after [s] |"
+                 % GOAL_DB)
+    lines.append("|---|---|---|---|---|---|")
+    pairs = [("200 Hz", "i_x", "f_x", "paper_a_compound_200hz", "paper_a_gnf_200hz"),
+             ("250 Hz", "i_x", "f_x", "paper_a_compound_250hz", "paper_a_gnf_250hz"),
+             ("model C 200 Hz, axis xA", "i_xA", "f_xA", "model_c_compound_200hz",
+              "model_c_gnf_200hz"),
+             ("model C 200 Hz, axis yB", "i_yB", "f_yB", "model_c_compound_200hz",
+              "model_c_gnf_200hz"),
+             ("200 Hz, sensor noise (1 s windows)", "i_x", "f_x", "paper_a_compound_200hz_noise",
+              "paper_a_gnf_200hz_noise"),
+             ("200 Hz, k_x +20 %", "i_x", "f_x", "paper_a_compound_200hz_kx_plus20",
+              "paper_a_gnf_200hz_kx_plus20"),
+             ("200 Hz, current-free GNF", "i_x", "f_x", None, "paper_a_gnf_current_200hz")]
+    for title, isig, fsig, ours, theirs in pairs:
+        for method, name in (("compound (ours)", ours), ("generalized notch", theirs)):
+            if name is None:
+                continue
+            rep_ = r[name]
+            ci = diff(levels(rep_, "pid", isig), levels(rep_, "final", isig))
+            cf = diff(levels(rep_, "pid", fsig), levels(rep_, "final", fsig))
+            held = ("(noise-limited windows)" if name.endswith("noise") else
+                    triple(tuple(c[1] for c in convergence(rep_, fsig, levels(rep_, "pid", fsig))),
+                           2))
+            lines.append("| %s | %s | %s (`%s`%s) | %s | %s | %s |" % (
+                title, fsig, method, name, fallback_note(rep_), triple(ci), triple(cf), held))
+    lines.append("")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ambd")
@@ -198,7 +263,10 @@ def main():
              "paper_a_compound_200hz_paper_gains", "paper_a_compound_200hz_noise",
              "paper_a_compound_200hz_plant_plus20", "paper_a_compound_200hz_kx_plus20",
              "paper_a_compound_200hz_kx_plus20_ki_minus20", "model_c_pid_200hz",
-             "model_c_compound_200hz"]
+             "model_c_compound_200hz", "paper_a_gnf_200hz", "paper_a_gnf_250hz",
+             "paper_a_gnf_current_200hz", "paper_a_gnf_200hz_noise",
+             "paper_a_gnf_200hz_plant_plus20", "paper_a_gnf_200hz_kx_plus20",
+             "paper_a_gnf_200hz_kx_plus20_ki_minus20", "model_c_gnf_200hz"]
     with tempfile.TemporaryDirectory() as tmp:
         r = {n: simulate(ambd, n + ".json", tmp) for n in names}
 
@@ -221,9 +289,15 @@ def main():
     for hz in (200, 250):
         L.append("## %d Hz: PID only, PID + repetitive control, compound" % hz)
         L.append("")
+        gnf = [("generalized notch filter, Herzog 1996 (`paper_a_gnf_%dhz.json`, last 0.5 s)"
+                % hz, r["paper_a_gnf_%dhz" % hz])]
+        if "paper_a_gnf_current_%dhz" % hz in r:
+            gnf.append(("generalized notch filter, current-free form"
+                        " (`paper_a_gnf_current_%dhz.json`, last 0.5 s)" % hz,
+                        r["paper_a_gnf_current_%dhz" % hz]))
         sequence_table(hz, r["paper_a_pid_%dhz" % hz], r["paper_a_rc_%dhz" % hz],
                        r["paper_a_compound_%dhz" % hz],
-                       r.get("paper_a_compound_%dhz_paper_gains" % hz), L)
+                       r.get("paper_a_compound_%dhz_paper_gains" % hz), L, gnf)
     L.append("## Convergence after switching compensation on")
     L.append("")
     L.append("Levels in back-to-back windows of 0.05 s (0.1 s with noise) from the switch-on;"
@@ -237,7 +311,9 @@ def main():
                        ("paper_a_compound_200hz", r["paper_a_compound_200hz"], "f_x"),
                        ("paper_a_compound_250hz", r["paper_a_compound_250hz"], "f_x"),
                        ("paper_a_compound_200hz_paper_gains",
-                        r["paper_a_compound_200hz_paper_gains"], "f_x")], L)
+                        r["paper_a_compound_200hz_paper_gains"], "f_x"),
+                       ("paper_a_gnf_200hz", r["paper_a_gnf_200hz"], "f_x"),
+                       ("paper_a_gnf_250hz", r["paper_a_gnf_250hz"], "f_x")], L)
     L.append("## Robustness (200 Hz)")
     L.append("")
     L.append("Sensor noise on (0.05 um, 2 mA rms, white): the harmonic levels of short windows are"
@@ -246,12 +322,14 @@ def main():
              " the 1 s before switching on. Plant stiffnesses off: the controller keeps its"
              " design values (`design_plant`), the plant is overridden.")
     L.append("")
-    L.append("| scenario | PID only force 1x / 3x / 5x | compound force 1x / 3x / 5x |"
+    L.append("| scenario | PID only force 1x / 3x / 5x | compensated force 1x / 3x / 5x |"
              " below PID only [dB] | within %g dB of final after [s] |" % SETTLE_DB)
     L.append("|---|---|---|---|---|")
     for name in ("paper_a_compound_200hz", "paper_a_compound_200hz_noise",
                  "paper_a_compound_200hz_plant_plus20", "paper_a_compound_200hz_kx_plus20",
-                 "paper_a_compound_200hz_kx_plus20_ki_minus20"):
+                 "paper_a_compound_200hz_kx_plus20_ki_minus20", "paper_a_gnf_200hz",
+                 "paper_a_gnf_200hz_noise", "paper_a_gnf_200hz_plant_plus20",
+                 "paper_a_gnf_200hz_kx_plus20", "paper_a_gnf_200hz_kx_plus20_ki_minus20"):
         rep = r[name]
         ref = levels(rep, "pid", "f_x")
         fin = levels(rep, "final", "f_x")
@@ -269,21 +347,37 @@ def main():
     L.append("")
     L.append("## Model C (4-DOF rotor, two bearing planes), 200 Hz")
     L.append("")
-    mc = r["model_c_compound_200hz"]
     mp = r["model_c_pid_200hz"]
-    L.append("| axis | PID only force (`model_c_pid_200hz.json`) | PID only force (before switching"
-             " on) | compound force, last 0.5 s | below PID only [dB] | within %g dB of final"
-             " after [s] |" % SETTLE_DB)
-    L.append("|---|---|---|---|---|---|")
-    for ax in ("xA", "yA", "xB", "yB"):
-        sig = "f_" + ax
-        ref = levels(mc, "pid", sig)
-        fin = levels(mc, "final", sig)
-        conv = convergence(mc, sig, ref)
-        L.append("| %s | %s | %s | %s | %s | %s |" % (
-            ax, triple(levels(mp, "spinning_200hz", sig)), triple(ref), triple(fin),
-            triple(diff(ref, fin)), triple(tuple(c[0] for c in conv), 2)))
+    for method, mc in (("compound", r["model_c_compound_200hz"]),
+                       ("generalized notch (`model_c_gnf_200hz.json`)", r["model_c_gnf_200hz"])):
+        L.append("| axis | PID only force (`model_c_pid_200hz.json`) | PID only force (before"
+                 " switching on) | %s force, last 0.5 s%s | below PID only [dB] | within %g dB"
+                 " of final after [s] |" % (method, fallback_note(mc), SETTLE_DB))
+        L.append("|---|---|---|---|---|---|")
+        for ax in ("xA", "yA", "xB", "yB"):
+            sig = "f_" + ax
+            ref = levels(mc, "pid", sig)
+            fin = levels(mc, "final", sig)
+            conv = convergence(mc, sig, ref)
+            L.append("| %s | %s | %s | %s | %s | %s |" % (
+                ax, triple(levels(mp, "spinning_200hz", sig)), triple(ref), triple(fin),
+                triple(diff(ref, fin)), triple(tuple(c[0] for c in conv), 2)))
+        L.append("")
+    L.append("## Comparison: Herzog's generalized notch filter (1996)")
     L.append("")
+    L.append("The comparison method (`docs/controller.md`, kind `generalized_notch`): the same PID"
+             " with a generalized notch filter added at its output for 1x, 3x and 5x on every"
+             " axis, c_h' = -eps T_h e e^{-j h phi}, with T_h the inverse of the sampled loop's"
+             " response from the injection to the error at h Omega (a 2 x 2 or, for model C, a"
+             " coupled 4 x 4 matrix), tabulated over speed. 1x minimises the force k_i i + k_x x"
+             " with the same calibrated 1x runout as the compound controller, 3x and 5x the"
+             " current (their only excitation is uncalibrated sensor runout, so current-free is"
+             " force-free there); eps = 60 rad/s on every order. Same scenarios, same switch-on"
+             " at t = 6 s. Below-PID figures are from each scenario's own PID window;"
+             " \"> x\" means the final level is below %.0f dB (an exact cancellation in the"
+             " noise-free linear model)." % SHOW_FLOOR_DB)
+    L.append("")
+    gnf_comparison(r, L)
     cal = [e for e in r["paper_a_compound_200hz"]["events"] if e["type"] == "runout_calibrated"]
     if cal:
         t = cal[0]["table"]
