@@ -266,7 +266,8 @@ def main():
              "model_c_compound_200hz", "paper_a_gnf_200hz", "paper_a_gnf_250hz",
              "paper_a_gnf_current_200hz", "paper_a_gnf_200hz_noise",
              "paper_a_gnf_200hz_plant_plus20", "paper_a_gnf_200hz_kx_plus20",
-             "paper_a_gnf_200hz_kx_plus20_ki_minus20", "model_c_gnf_200hz"]
+             "paper_a_gnf_200hz_kx_plus20_ki_minus20", "model_c_gnf_200hz",
+             "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz"]
     with tempfile.TemporaryDirectory() as tmp:
         r = {n: simulate(ambd, n + ".json", tmp) for n in names}
 
@@ -378,6 +379,18 @@ def main():
              " noise-free linear model)." % SHOW_FLOOR_DB)
     L.append("")
     gnf_comparison(r, L)
+    g, p = series(r["paper_a_gnf_ramp_50_300hz"]), series(r["paper_a_pid_ramp_50_300hz"])
+    red = [[wp["harmonics_db"]["f_x"][o] - wg["harmonics_db"]["f_x"][o] for wg, wp in zip(g, p)]
+           for o in ORDERS]
+    L.append("Speed ramp 50 -> 300 Hz at 20 Hz/s with the generalized notch filter"
+             " (`paper_a_gnf_ramp_50_300hz.json` against the PID-only"
+             " `paper_a_pid_ramp_50_300hz.json`, %d windows of 0.1 s, %.0f to %.0f Hz%s):"
+             " force below PID only, smallest over the ramp %s dB, at its end %s dB. During a"
+             " ramp the pure integrator lags its moving target by about |dc/dt| / (eps |c|)."
+             % (len(g), g[0]["rotor_hz"], g[-1]["rotor_hz"],
+                fallback_note(r["paper_a_gnf_ramp_50_300hz"]), triple(tuple(min(x) for x in red)),
+                triple(tuple(x[-1] for x in red))))
+    L.append("")
     cal = [e for e in r["paper_a_compound_200hz"]["events"] if e["type"] == "runout_calibrated"]
     if cal:
         t = cal[0]["table"]

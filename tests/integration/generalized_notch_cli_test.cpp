@@ -97,4 +97,24 @@ TEST(GeneralizedNotchCli, ModelCFourCoupledAxes) {
   }
 }
 
+// The gain matrices follow the speed: through a 50 -> 300 Hz ramp at 20 Hz/s every force
+// harmonic stays at least 30 dB below PID only in the same window (the ramp goal).
+TEST(GeneralizedNotchCli, SpeedRampStaysThirtyDbBelowPidOnly) {
+  const nlohmann::json gnf = simulate("paper_a_gnf_ramp_50_300hz.json", "gnf_ramp");
+  const nlohmann::json pid = simulate("paper_a_pid_ramp_50_300hz.json", "pid_ramp");
+  expect_no_fallback(gnf);
+  std::size_t windows = 0;
+  for (const auto& [name, w] : gnf.at("windows").items()) {
+    if (name.rfind("conv_", 0) != 0) continue;
+    ++windows;
+    for (const char* o : kOrders) {
+      const double below =
+          pid.at("windows").at(name).at("harmonics_db").at("f_x").at(o).get<double>() -
+          w.at("harmonics_db").at("f_x").at(o).get<double>();
+      EXPECT_GT(below, 30.0) << name << " " << o << "x";
+    }
+  }
+  EXPECT_GT(windows, 100u);
+}
+
 }  // namespace
