@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "allocation_counter.hpp"
 #include "control/plant/point_mass_plant.hpp"
 #include "daemon/fault_injector.hpp"
 #include "daemon/sim_rig.hpp"
@@ -255,6 +256,51 @@ TEST(FaultInjector, RefusesKindsThatDoNotApply) {
   f = sensor_fault(FaultComponent::kUnbalance, FaultKind::kStep);
   EXPECT_FALSE(fault_problem(f, 2).empty());  // no eccentricity
   EXPECT_THROW(FaultInjector({f}, 2, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ambd::daemon
+
+namespace ambd::daemon {
+namespace {
+
+TEST(FaultInjector, EveryKindIsRealTimeSafe) {
+  // One fault of every applicable kind, all active: begin_period, corrupt and
+  // corrupt_command over 1e5 periods allocate nothing.
+  std::vector<FaultSpec> all;
+  for (FaultKind k : {FaultKind::kOff, FaultKind::kStuck, FaultKind::kGarbage, FaultKind::kNoise,
+                      FaultKind::kDelayed, FaultKind::kIntermittent}) {
+    FaultSpec f = sensor_fault(FaultComponent::kDisplacementSensor, k);
+    f.t_s = 0.0;
+    f.sigma = 1e-6;
+    f.value = 1e-3;
+    f.delay_samples = 100;
+    all.push_back(f);
+  }
+  for (FaultKind k : {FaultKind::kOff, FaultKind::kSaturation, FaultKind::kIntermittent}) {
+    FaultSpec f = sensor_fault(FaultComponent::kAmplifier, k, 1);
+    f.t_s = 0.0;
+    f.limit_A = 0.1;
+    all.push_back(f);
+  }
+  FaultSpec u;
+  u.component = FaultComponent::kUnbalance;
+  u.kind = FaultKind::kStep;
+  u.eccentricity_m = 1e-6;
+  all.push_back(u);
+  FaultInjector inj(all, 2, 1);
+  control::Measurement m;
+  control::AxisArray cmd{};
+  const test::AllocationCounter counter;
+  for (long k = 0; k < 100000; ++k) {
+    inj.begin_period(static_cast<double>(k) * kTs);
+    m = healthy(k);
+    inj.corrupt(m);
+    cmd = {1.0, 1.0, 0.0, 0.0};
+    inj.corrupt_command(cmd);
+  }
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_EQ(counter.deallocations(), 0u);
 }
 
 }  // namespace
