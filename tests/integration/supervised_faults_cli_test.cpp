@@ -47,8 +47,7 @@ double free_drop_speed_m_s() {
   return g / w * std::sqrt(ch * ch - 1.0);
 }
 
-TEST(SupervisedFaults, NotchDivergenceFallsBackToPidWithin20msBumplessly) {
-  const json r = simulate("config/scenarios/faults/notch_divergence.json");
+void expect_bumpless_fallback(const json& r) {
   ASSERT_TRUE(r["ok"]) << r.dump(1);
   const json& s = r["supervised"];
   ASSERT_FALSE(s["diverged_t_s"].is_null()) << "the unstable theta did not diverge";
@@ -69,6 +68,17 @@ TEST(SupervisedFaults, NotchDivergenceFallsBackToPidWithin20msBumplessly) {
   EXPECT_LE(s["handover_step_A"].get<double>(), compensating);
   EXPECT_LE(s["max_command_step_A_by_state"]["fallback"].get<double>(), compensating);
   expect_nothing_non_finite(s);
+}
+
+TEST(SupervisedFaults, NotchDivergenceFallsBackToPidWithin20msBumplessly) {
+  expect_bumpless_fallback(simulate("config/scenarios/faults/notch_divergence.json"));
+}
+
+TEST(SupervisedFaults, DivergenceInAWronglyScheduledBandFallsBackTheSame) {
+  // After 2 s of converged compensation (the RC's memory full), the speed enters the band.
+  const json r = simulate("config/scenarios/faults/notch_divergence_band.json");
+  expect_bumpless_fallback(r);
+  EXPECT_GT(r["supervised"]["diverged_t_s"].get<double>(), 6.0);
 }
 
 TEST(SupervisedFaults, StableThetaDoesNotFallBack) {
