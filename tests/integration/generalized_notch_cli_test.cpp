@@ -117,4 +117,40 @@ TEST(GeneralizedNotchCli, SpeedRampStaysThirtyDbBelowPidOnly) {
   EXPECT_GT(windows, 100u);
 }
 
+// T_h is the exact inverse of the sampled loop's response, so a phase error theta added to it
+// (set_notch_theta) keeps every mode converging while |theta| < 90 deg and makes them grow past
+// it: at 80 deg the 1x force still goes 40 dB down, at 100 deg the health limit trips and the
+// controller falls back to PID without a touchdown.
+TEST(GeneralizedNotchCli, PhaseErrorBelowNinetyDegConvergesAboveFallsBackToPid) {
+  nlohmann::json s =
+      ambd::test::read_json_file(ambd::test::repo_path("config/scenarios/paper_a_gnf_200hz.json"));
+  s["controller"] = ambd::test::repo_path("config/controllers/generalized_notch_paper_a.json");
+  for (const double theta_deg : {80.0, 100.0}) {
+    SCOPED_TRACE(theta_deg);
+    nlohmann::json t = s;
+    t["commands"].push_back(
+        {{"t_s", 5.5}, {"command", "set_notch_theta"}, {"theta_deg", theta_deg}});
+    const std::string tag = "gnf_theta_" + std::to_string(static_cast<int>(theta_deg));
+    const fs::path scenario = ambd::test::scratch_path("ambd_gnf_cli_test", tag + "_scenario.json");
+    ambd::test::write_json_file(scenario, t);
+    const fs::path out = ambd::test::scratch_path("ambd_gnf_cli_test", tag + ".json");
+    const ambd::test::CliRun r =
+        ambd::test::run_ambd("simulate " + scenario.string() + " --quiet --out " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const nlohmann::json rep = ambd::test::read_json_file(out);
+    ASSERT_TRUE(rep.at("ok").get<bool>());
+    EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
+    bool fell_back = false;
+    for (const auto& e : rep.at("events"))
+      fell_back = fell_back || e.at("type") == "fallback_to_pid";
+    if (theta_deg < 90.0) {
+      EXPECT_FALSE(fell_back);
+      EXPECT_GT(reduction(rep, "f_x", "1"), 40.0);
+    } else {
+      EXPECT_TRUE(fell_back);
+      EXPECT_NEAR(reduction(rep, "f_x", "1"), 0.0, 1.0);  // PID only again
+    }
+  }
+}
+
 }  // namespace
