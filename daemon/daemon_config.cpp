@@ -121,6 +121,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
     san->finish();
   }
   if (root.has("duration_s")) c.duration_s = root.number("duration_s", config::kPositive);
+  c.records = read_records_config(root);
   root.finish();
   return c;
 }

@@ -10,6 +10,7 @@
 
 #include "control/controller.hpp"
 #include "control/plant/plant.hpp"
+#include "daemon/records_config.hpp"
 #include "daemon/rt_loop.hpp"
 #include "supervisor/config.hpp"
 
@@ -26,6 +27,7 @@ struct DaemonConfig {
   std::unique_ptr<control::Controller> controller;
   supervisor::SupervisorConfig supervisor{};
   std::optional<double> duration_s;  ///< stop (land, then exit) after this long
+  RecordsConfig records{};           ///< event log, counters, trip captures (records.hpp)
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "daemon/daemon_config.hpp"
 #include "daemon/plant_params.hpp"
+#include "daemon/records.hpp"
 #include "daemon/rt_loop.hpp"
 #include "daemon/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
@@ -103,6 +105,14 @@ int run_daemon(const RunOptions& options) {
   log(kInfo, "config " + path + ": sim rig, " + std::to_string(cfg.plant->axes()) + " axes, " +
                  std::to_string(static_cast<long>(cfg.loop.rate_hz)) + " Hz");
 
+  // The records come first: a corrupt counters file or an unwritable directory stops the start
+  // (exit 2) before anything is energised.
+  apply_directory_overrides(cfg.records, options.log_dir, options.state_dir,
+                            std::getenv("LOGS_DIRECTORY"), std::getenv("STATE_DIRECTORY"));
+  Records records(cfg.records, cfg.loop.rate_hz, cfg.plant->axes(), path);
+  log(kInfo, "records: event log " + records.event_log_path().string() + ", state " +
+                 records.state_dir().string());
+
   SimRig rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz);
   supervisor::Supervisor supervisor(cfg.supervisor);
   auto commands = std::make_unique<CommandQueue>();
@@ -157,12 +167,14 @@ int run_daemon(const RunOptions& options) {
   for (;;) {
     const int sig = sigtimedwait(&signals, nullptr, &poll);
     LoopEvent e;
-    while (events->try_pop(e)) log_event(e, overruns_logged);
-    TelemetryRecord rec;
-    while (telemetry->try_pop(rec)) {
-      // No telemetry consumer yet: keep the ring flowing.
+    while (events->try_pop(e)) {
+      log_event(e, overruns_logged);
+      records.on_event(e);
     }
+    TelemetryRecord rec;
+    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
     (void)status_box->try_read(status);
+    records.after_batch(status);
 
     if (sig == SIGTERM || sig == SIGINT) {
       const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
@@ -200,8 +212,14 @@ int run_daemon(const RunOptions& options) {
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out
   LoopEvent e;
-  while (events->try_pop(e)) log_event(e, overruns_logged);
+  while (events->try_pop(e)) {
+    log_event(e, overruns_logged);
+    records.on_event(e);
+  }
+  TelemetryRecord rec;
+  while (telemetry->try_pop(rec)) records.on_telemetry(rec);
   (void)status_box->try_read(status);
+  records.finish(status, exit_code);
   log(kInfo, "stopped: " + status_line(status));
   log(kInfo, exit_code == 0 ? "exit 0" : "exit " + std::to_string(exit_code));
   return exit_code;

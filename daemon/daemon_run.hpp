@@ -13,6 +13,10 @@ struct RunOptions {
   std::optional<double> duration_s;  ///< overrides the config's duration_s
   /// After SIGTERM/SIGINT (or the duration): how long to wait for the landing to reach idle.
   double land_timeout_s = 2.0;
+  /// Override the config's records.log_dir / records.state_dir, and the LOGS_DIRECTORY /
+  /// STATE_DIRECTORY that systemd sets (empty: not given).
+  std::string log_dir;
+  std::string state_dir;
 };
 
 /// Exit codes: 0 landed (or never levitated) and stopped in order; 1 forced stop (second

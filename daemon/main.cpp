@@ -91,6 +91,11 @@ int main(int argc, char** argv) {
       run_cmd->add_option("--duration-s", run_duration_s, "land and exit after this many seconds")
           ->check(CLI::PositiveNumber);
 
+  run_cmd->add_option("--log-dir", run_options.log_dir,
+                      "event log and trip captures (overrides records.log_dir, LOGS_DIRECTORY)");
+  run_cmd->add_option("--state-dir", run_options.state_dir,
+                      "counters and parameters (overrides records.state_dir, STATE_DIRECTORY)");
+
   std::string check_path;
   CLI::App* check_cmd =
       app.add_subcommand("check-config", "Validate a daemon config; exit 2 with file:line:key");

@@ -262,6 +262,8 @@ void RtLoop::run(const std::atomic<bool>& stop) {
 
   const long period_ns = std::lround(period_s_ * 1e9);
   const timespec start = now_monotonic();
+  status_.clock_origin_s = seconds_of(start);
+  publish_status();
   timespec deadline = start;
   while (!stop.load(std::memory_order_acquire)) {
     add_ns(deadline, period_ns);

@@ -58,6 +58,9 @@ struct LoopStatus {
   bool realtime = false;  ///< SCHED_FIFO + mlockall + affinity all granted
   int priority = 0;       ///< SCHED_FIFO priority (0: SCHED_OTHER)
   double t_s = 0.0;
+  /// CLOCK_MONOTONIC [s] at loop time 0 (set before the first period; 0 until then), so
+  /// non-RT code can put a wall-clock time on a loop time.
+  double clock_origin_s = 0.0;
   std::uint64_t periods = 0;
   supervisor::State state = supervisor::State::kIdle;
   supervisor::ControllerMode mode = supervisor::ControllerMode::kOff;

@@ -1,0 +1,121 @@
+// The daemon's records through the real binary: two `ambd run --levitate --duration-s 1` with
+// one state directory count two starts and accumulate the levitated time; the event log holds
+// the transitions as JSON lines; a corrupt counters file stops the start with exit 2.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_run.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ambd::test::run_ambd;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = ambd::test::scratch_path("ambd_records_cli", name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<nlohmann::json> event_lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) {
+    lines.push_back(nlohmann::json::parse(line));  // throws on a line that is not JSON
+  }
+  return lines;
+}
+
+bool has_transition(const std::vector<nlohmann::json>& lines, const std::string& from,
+                    const std::string& to) {
+  for (const auto& j : lines) {
+    if (j["type"] == "transition" && j["from"] == from && j["to"] == to) return true;
+  }
+  return false;
+}
+
+TEST(RecordsCli, TwoRunsCountTwoStartsAndAccumulateLevitatedTime) {
+  const fs::path dir = fresh_dir("two_runs");
+  const std::string dirs =
+      " --state-dir " + (dir / "state").string() + " --log-dir " + (dir / "log").string();
+  const auto first = run_ambd("run --levitate --duration-s 1" + dirs);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const nlohmann::json c1 = ambd::test::read_json_file(dir / "state" / "counters.json");
+  EXPECT_EQ(c1["starts"], 1) << c1;
+  EXPECT_EQ(c1["landings"], 1) << c1;
+  EXPECT_EQ(c1["touchdowns"], 0) << c1;
+  EXPECT_EQ(c1["airborne"], false) << c1;
+  // Coils on from the levitate command to the end of the landing ramp: about the 1 s run.
+  const double lev1_s = c1["levitated_s"].get<double>();
+  EXPECT_GT(lev1_s, 0.7) << c1;
+  EXPECT_LT(lev1_s, 2.0) << c1;
+
+  const auto second = run_ambd("run --levitate --duration-s 1" + dirs);
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  const nlohmann::json c2 = ambd::test::read_json_file(dir / "state" / "counters.json");
+  EXPECT_EQ(c2["starts"], 2) << c2;
+  EXPECT_EQ(c2["landings"], 2) << c2;
+  const double lev2_s = c2["levitated_s"].get<double>();
+  EXPECT_GT(lev2_s - lev1_s, 0.7) << c2;
+  EXPECT_LT(lev2_s - lev1_s, 2.0) << c2;
+
+  const auto lines = event_lines(dir / "log" / "events.jsonl");
+  int starts = 0, stops = 0;
+  for (const auto& j : lines) {
+    ASSERT_TRUE(j.contains("t_s") && j.contains("time") && j.contains("type")) << j;
+    EXPECT_EQ(j["time"].get<std::string>().back(), 'Z') << j;
+    if (j["type"] == "daemon_start") ++starts;
+    if (j["type"] == "daemon_stop") {
+      ++stops;
+      EXPECT_EQ(j["exit_code"], 0) << j;
+    }
+  }
+  EXPECT_EQ(starts, 2);
+  EXPECT_EQ(stops, 2);
+  EXPECT_TRUE(has_transition(lines, "idle", "levitating"));
+  EXPECT_TRUE(has_transition(lines, "levitating", "levitated"));
+  EXPECT_TRUE(has_transition(lines, "levitated", "landing"));
+  EXPECT_TRUE(has_transition(lines, "landing", "idle"));
+  bool accepted = false;
+  for (const auto& j : lines) {
+    if (j["type"] == "command_reply" && j["command"] == "levitate" && j["accepted"] == true) {
+      accepted = true;
+    }
+  }
+  EXPECT_TRUE(accepted);
+}
+
+TEST(RecordsCli, SystemdDirectoryVariablesAreUsed) {
+  const fs::path dir = fresh_dir("systemd_env");
+  const std::string env = "LOGS_DIRECTORY=" + (dir / "logs").string() +
+                          " STATE_DIRECTORY=" + (dir / "lib").string() + " ";
+  const std::string cmd = env + AMBD_BINARY + " run --duration-s 0.2 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(fs::exists(dir / "logs" / "events.jsonl"));
+  EXPECT_TRUE(fs::exists(dir / "lib" / "counters.json"));
+}
+
+TEST(RecordsCli, CorruptCountersFileRefusesToStart) {
+  const fs::path dir = fresh_dir("corrupt");
+  fs::create_directories(dir / "state");
+  const fs::path counters = dir / "state" / "counters.json";
+  std::ofstream(counters) << "{\"format\": \"ambd-counters-1\", \"levitated_s\": 36";
+  const auto r = run_ambd("run --levitate --duration-s 1 --state-dir " + (dir / "state").string() +
+                          " --log-dir " + (dir / "log").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(counters.string()), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("state levitating"), std::string::npos) << r.output;
+  // Not reset: the file is as it was.
+  std::ifstream in(counters);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(text, "{\"format\": \"ambd-counters-1\", \"levitated_s\": 36");
+}
+
+}  // namespace
