@@ -51,6 +51,10 @@ std::string compact_utc(WallClock::time_point t) {
   return buf;
 }
 
+double round_ns(double t_s) noexcept {
+  return std::round(t_s * 1e9) / 1e9;
+}
+
 std::string_view to_string(LoopNotice notice) noexcept {
   switch (notice) {
     case LoopNotice::kNone:
@@ -103,8 +107,7 @@ EventLog::~EventLog() {
 void EventLog::append(double t_s, WallClock::time_point time, std::string_view type,
                       const nlohmann::ordered_json& fields) {
   nlohmann::ordered_json line = nlohmann::ordered_json::object();
-  // To the nanosecond: the loop clock is a difference of timespecs, its last digits are noise.
-  line["t_s"] = std::round(t_s * 1e9) / 1e9;
+  line["t_s"] = round_ns(t_s);
   line["time"] = iso8601_utc(time);
   line["type"] = type;
   for (const auto& [key, value] : fields.items()) line[key] = value;

@@ -25,6 +25,10 @@ using WallClock = std::chrono::system_clock;
 /// "20261213T073000.123Z", for file names.
 [[nodiscard]] std::string compact_utc(WallClock::time_point t);
 
+/// t_s to the nanosecond: the loop clock is a difference of timespecs, its last digits are
+/// noise that only makes the lines longer.
+[[nodiscard]] double round_ns(double t_s) noexcept;
+
 /// "non_finite_command", "rig_read_failed", "rig_write_failed", "overrun", "none".
 [[nodiscard]] std::string_view to_string(LoopNotice notice) noexcept;
 

@@ -3,6 +3,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -191,8 +192,8 @@ void Records::write_capture(PendingCapture p, std::vector<TelemetryRecord> recor
   f["file"] = p.file.filename().string();
   f["reason"] = supervisor::to_string(p.reason);
   f["rows"] = records.size();
-  f["from_t_s"] = records.empty() ? p.t_s : records.front().t_s;
-  f["to_t_s"] = records.empty() ? p.t_s : records.back().t_s;
+  f["from_t_s"] = round_ns(records.empty() ? p.t_s : records.front().t_s);
+  f["to_t_s"] = round_ns(records.empty() ? p.t_s : records.back().t_s);
   f["missing_periods"] = missing_periods(records);
   try {
     const std::string csv = capture_csv(records, axes_);
@@ -237,6 +238,8 @@ void Records::start_due_captures(bool all) {
 void Records::after_batch(const LoopStatus& status) {
   if (status.clock_origin_s > 0.0) origin_s_ = status.clock_origin_s;
   if (status.t_s > last_t_s_.load()) last_t_s_.store(status.t_s);
+  max_telemetry_per_drain_ = std::max(max_telemetry_per_drain_, telemetry_this_drain_);
+  telemetry_this_drain_ = 0;
   try {
     write_batch();
     write_lost_counts(status);
@@ -279,6 +282,8 @@ void Records::finish(const LoopStatus& status, int exit_code) {
   f["periods"] = status.periods;
   f["telemetry_dropped"] = status.telemetry_dropped;
   f["events_dropped"] = status.events_dropped;
+  f["max_telemetry_per_drain"] = max_telemetry_per_drain_;
+  f["telemetry_capacity"] = kTelemetryCapacity;
   f["counters"] = to_json(counters_.counters());
   f["max_event_log_sync_s"] = log_.max_sync_s();
   try {

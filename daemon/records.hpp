@@ -54,7 +54,10 @@ class Records {
   /// An event drained from the loop's event queue; written at the next after_batch().
   void on_event(const LoopEvent& e);
   /// A record drained from the telemetry ring: kept for the trip captures. No allocation.
-  void on_telemetry(const TelemetryRecord& r) noexcept { capture_.push(r); }
+  void on_telemetry(const TelemetryRecord& r) noexcept {
+    capture_.push(r);
+    ++telemetry_this_drain_;
+  }
   /// Once per drain, with the newest status: writes the batch's lines, the lost-record counts,
   /// the counters if they changed (or every kCounterSaveEvery_s while levitated), starts the
   /// captures that are complete; then flushes the log (fsync if the batch had a trip or fault).
@@ -122,6 +125,8 @@ class Records {
   bool sync_due_ = false;
   std::uint64_t events_lost_seen_ = 0;
   std::uint64_t telemetry_lost_seen_ = 0;
+  std::uint64_t telemetry_this_drain_ = 0;
+  std::uint64_t max_telemetry_per_drain_ = 0;      // the drain's headroom against the ring's size
   std::atomic<std::uint64_t> errors_reported_{0};  // any thread
 };
 

@@ -102,6 +102,65 @@ TEST(RecordsCli, SystemdDirectoryVariablesAreUsed) {
   EXPECT_TRUE(fs::exists(dir / "lib" / "counters.json"));
 }
 
+// A real trip without fault injection: a current limit too low to lift the rotor saturates
+// the amplifier past its dwell, and the supervisor trips to landing.
+TEST(RecordsCli, TripInTheDaemonWritesTheCaptureTheEventLogNames) {
+  const fs::path dir = fresh_dir("trip");
+  nlohmann::json cfg = ambd::test::read_json_file(ambd::test::repo_path("config/ambd.json"));
+  cfg["limiter"]["current_limit_A"] = 0.2;
+  cfg["records"] = {{"log_dir", (dir / "log").string()},
+                    {"state_dir", (dir / "state").string()},
+                    {"trip_capture_s", 2.0},
+                    {"trip_capture_after_s", 0.1}};
+  ambd::test::write_json_file(dir / "trip.json", cfg);
+  const auto r =
+      run_ambd("run --levitate --duration-s 1.5 --config " + (dir / "trip.json").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;  // stopped in order, in faulted
+  ASSERT_NE(r.output.find("levitating -> landing: saturation"), std::string::npos) << r.output;
+
+  std::string capture;
+  double trip_t_s = 0.0;
+  bool written = false;
+  for (const auto& j : event_lines(dir / "log" / "events.jsonl")) {
+    if (j["type"] == "transition" && j.value("trip", false)) {
+      EXPECT_EQ(j["reason"], "saturation") << j;
+      capture = j["capture"].get<std::string>();
+      trip_t_s = j["t_s"].get<double>();
+    }
+    if (j["type"] == "trip_capture" && j["file"] == capture) written = true;
+  }
+  ASSERT_FALSE(capture.empty());
+  EXPECT_TRUE(written);
+  std::ifstream in(dir / "log" / capture);
+  std::string header;
+  ASSERT_TRUE(std::getline(in, header)) << capture;
+  EXPECT_EQ(header,
+            "t_s,seq,x0_m,x1_m,i_ref0_A,i_ref1_A,i0_A,i1_A,speed_hz,angle_rad,once_per_rev,state,"
+            "mode");
+  // Every period from the start (the trip came within 2 s) to 0.1 s past the trip: the rig's
+  // sample numbers without a gap (loop time can jump over deadlines an overrun skipped).
+  std::size_t rows = 0;
+  std::string row, first, last;
+  while (std::getline(in, row)) {
+    if (rows++ == 0) first = row;
+    last = row;
+  }
+  ASSERT_GT(rows, 1000u);
+  auto field = [](const std::string& line, int k) {
+    std::size_t at = 0;
+    for (int i = 0; i < k; ++i) at = line.find(',', at) + 1;
+    return std::stod(line.substr(at, line.find(',', at) - at));
+  };
+  EXPECT_LT(field(first, 0), 0.01) << first;
+  EXPECT_NEAR(field(last, 0), trip_t_s + 0.1, 2e-3) << last;
+  EXPECT_DOUBLE_EQ(field(last, 1) - field(first, 1) + 1.0, static_cast<double>(rows));
+  EXPECT_NE(last.find(",landing,pid"), std::string::npos) << last;  // the trip's reaction
+
+  const nlohmann::json counters = ambd::test::read_json_file(dir / "state" / "counters.json");
+  EXPECT_EQ(counters["trips"], 1) << counters;
+  EXPECT_EQ(counters["touchdowns"], 0) << counters;  // a trip landing, not a drop
+}
+
 TEST(RecordsCli, CorruptCountersFileRefusesToStart) {
   const fs::path dir = fresh_dir("corrupt");
   fs::create_directories(dir / "state");
