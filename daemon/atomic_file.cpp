@@ -3,8 +3,11 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
+#include <string>
 #include <system_error>
 
 namespace ambd::daemon {
@@ -60,13 +63,23 @@ void fsync_directory(const std::filesystem::path& dir) {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path dir = path.parent_path();
-  const std::filesystem::path tmp = dir / ("." + path.filename().string() + ".tmp");
+  // A name of this process and call: two writers of one path (two daemons started on one
+  // state directory, say) each rename a whole file of their own, never one they both wrote.
+  static std::atomic<std::uint64_t> serial{0};
+  const std::filesystem::path tmp =
+      dir / ("." + path.filename().string() + "." + std::to_string(::getpid()) + "." +
+             std::to_string(serial.fetch_add(1)) + ".tmp");
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (fd.get() < 0) fail("open", tmp);
   write_all(fd.get(), content, tmp);
   if (::fsync(fd.get()) != 0) fail("fsync", tmp);
   if (fd.release_and_close() != 0) fail("close", tmp);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename", path);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    (void)::unlink(tmp.c_str());
+    errno = err;
+    fail("rename", path);
+  }
   fsync_directory(dir);
 }
 

@@ -130,11 +130,13 @@ TEST(AtomicFile, KillNineLeavesOldOrNewContent) {
     // Old or new: never older than what a previous kill left.
     ASSERT_GE(gen, last) << "kill " << k;
     if (gen > last) ++advanced;
-    // The temp file holding other content than the file: this kill landed inside a rewrite.
-    std::string tmp_text;
-    if (read_whole_file(p.parent_path() / ("." + p.filename().string() + ".tmp"), tmp_text) &&
-        tmp_text != text) {
-      ++mid_write;
+    // A temp file left behind: this kill landed inside a rewrite (between open and rename).
+    for (const auto& entry : fs::directory_iterator(p.parent_path())) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("." + p.filename().string() + ".", 0) == 0) {
+        ++mid_write;
+        fs::remove(entry.path());
+      }
     }
     last = gen;
   }
@@ -143,8 +145,8 @@ TEST(AtomicFile, KillNineLeavesOldOrNewContent) {
   // The kills really interrupted a writing child (not only children that had not started).
   EXPECT_GE(advanced, kKills / 4) << "generations reached " << last;
   EXPECT_GT(mid_write, 0) << "no kill landed inside a rewrite";
-  std::printf("%d kills: %d after progress, %d inside a rewrite, %ld generations written\n",
-              kKills, advanced, mid_write, last);
+  std::printf("%d kills: %d after progress, %d inside a rewrite, %ld generations written\n", kKills,
+              advanced, mid_write, last);
   RecordProperty("generations", static_cast<int>(last));
 }
 
