@@ -1,6 +1,8 @@
 // The daemon's records through the real binary: two `ambd run --levitate --duration-s 1` with
 // one state directory count two starts and accumulate the levitated time; the event log holds
 // the transitions as JSON lines; a corrupt counters file stops the start with exit 2.
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -159,6 +161,52 @@ TEST(RecordsCli, TripInTheDaemonWritesTheCaptureTheEventLogNames) {
   const nlohmann::json counters = ambd::test::read_json_file(dir / "state" / "counters.json");
   EXPECT_EQ(counters["trips"], 1) << counters;
   EXPECT_EQ(counters["touchdowns"], 0) << counters;  // a trip landing, not a drop
+}
+
+// `ambd run --levitate` in the background, then the signals of script ($pid is the daemon);
+// returns the daemon's exit status as the shell saw it (128 + N for a signal N).
+int run_then(const fs::path& dir, const std::string& script) {
+  const std::string cmd =
+      std::string("sh -c '") + AMBD_BINARY + " run --levitate --duration-s 20 --state-dir " +
+      (dir / "state").string() + " --log-dir " + (dir / "log").string() + " > " +
+      (dir / "out.txt").string() + " 2>&1 & pid=$!; " + script + "; wait $pid'";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(RecordsCli, KillNineInTheAirIsCountedAsATouchdownAtTheNextStart) {
+  const fs::path dir = fresh_dir("kill9");
+  EXPECT_EQ(run_then(dir, "sleep 1; kill -9 $pid"), 128 + 9);
+  const nlohmann::json crashed = ambd::test::read_json_file(dir / "state" / "counters.json");
+  EXPECT_EQ(crashed["airborne"], true) << crashed;
+  EXPECT_EQ(crashed["starts"], 1) << crashed;
+
+  const auto next = run_ambd("run --duration-s 0.2 --state-dir " + (dir / "state").string() +
+                             " --log-dir " + (dir / "log").string());
+  ASSERT_EQ(next.exit_code, 0) << next.output;
+  EXPECT_NE(next.output.find("counted as a touchdown"), std::string::npos) << next.output;
+  const nlohmann::json after = ambd::test::read_json_file(dir / "state" / "counters.json");
+  EXPECT_EQ(after["touchdowns"], 1) << after;
+  EXPECT_EQ(after["airborne"], false) << after;
+  bool flagged = false;
+  for (const auto& j : event_lines(dir / "log" / "events.jsonl")) {
+    if (j["type"] == "daemon_start" && j["previous_run_ended_airborne"] == true) flagged = true;
+  }
+  EXPECT_TRUE(flagged);
+}
+
+TEST(RecordsCli, SecondSignalDuringTheLandingIsATouchdown) {
+  const fs::path dir = fresh_dir("forced");
+  // The landing ramp takes 0.3 s: the second signal cuts it.
+  EXPECT_EQ(run_then(dir, "sleep 1; kill -TERM $pid; sleep 0.05; kill -INT $pid"), 1);
+  const nlohmann::json c = ambd::test::read_json_file(dir / "state" / "counters.json");
+  EXPECT_EQ(c["touchdowns"], 1) << c;
+  EXPECT_EQ(c["landings"], 0) << c;
+  EXPECT_EQ(c["airborne"], false) << c;
+  const auto lines = event_lines(dir / "log" / "events.jsonl");
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back()["type"], "daemon_stop");
+  EXPECT_EQ(lines.back()["exit_code"], 1);
 }
 
 TEST(RecordsCli, CorruptCountersFileRefusesToStart) {
