@@ -209,6 +209,16 @@ TEST(RecordsCli, SecondSignalDuringTheLandingIsATouchdown) {
   EXPECT_EQ(lines.back()["exit_code"], 1);
 }
 
+TEST(RecordsCli, UnknownRecordsKeyIsAConfigError) {
+  const fs::path dir = fresh_dir("bad_key");
+  nlohmann::json cfg = ambd::test::read_json_file(ambd::test::repo_path("config/ambd.json"));
+  cfg["records"] = {{"log_dir", "x"}, {"trip_captue_s", 2.0}};
+  ambd::test::write_json_file(dir / "bad.json", cfg);
+  const auto r = run_ambd("check-config " + (dir / "bad.json").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("/records/trip_captue_s"), std::string::npos) << r.output;
+}
+
 TEST(RecordsCli, CorruptCountersFileRefusesToStart) {
   const fs::path dir = fresh_dir("corrupt");
   fs::create_directories(dir / "state");
