@@ -94,6 +94,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
     }
     fi->finish();
   }
+  c.records = read_records_config(root);
   root.finish();
   return c;
 }

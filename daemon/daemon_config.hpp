@@ -12,6 +12,7 @@
 #include "control/controller.hpp"
 #include "control/plant/plant.hpp"
 #include "daemon/fault_spec.hpp"
+#include "daemon/records_config.hpp"
 #include "daemon/rt_loop.hpp"
 #include "supervisor/config.hpp"
 
@@ -32,6 +33,7 @@ struct DaemonConfig {
   /// the loop clock from the start).
   bool fault_injection_enabled = false;
   std::vector<FaultSpec> faults;
+  RecordsConfig records{};           ///< event log, counters, trip captures (records.hpp)
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on
