@@ -77,6 +77,9 @@ class GeneralizedNotchController final : public Controller, public CompensationC
 
   bool enable_compensation() noexcept override;
   void disable_compensation() noexcept override;
+  /// The injection of the last compensating period fades out beside the PID (the contract in
+  /// compensation_control.hpp).
+  void fade_compensation(double weight) noexcept override;
   bool start_runout_calibration() noexcept override;
   bool finish_runout_calibration() noexcept override;
   [[nodiscard]] const RunoutTable& runout_table() const noexcept override {
@@ -104,6 +107,11 @@ class GeneralizedNotchController final : public Controller, public CompensationC
   bool diverged_ = false;
   bool fell_back_ = false;
   AxisArray last_command_A_{};
+  AxisArray injection_A_{};  // the GNF's output of the last compensating period
+  AxisArray held_A_{};       // injection_A_ at the hand-over, for the fade
+  bool fade_pending_ = false;
+  bool fading_ = false;
+  double fade_weight_ = 0.0;
 };
 
 }  // namespace ambd::control
