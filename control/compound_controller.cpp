@@ -307,7 +307,7 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   // The identification's test current rides on the PID's command (compensation is off).
   if (identifying()) {
     AxisArray injection{};
-    identifier_->step(measurement.displacement_m, measurement.current_A, injection);
+    identifier_->step(measurement.displacement_m, measurement.current_A, speed_hz, injection);
     for (std::size_t a = 0; a < n; ++a) u[a] += injection[a];
     if (identifier_->done()) finish_identification();
   }

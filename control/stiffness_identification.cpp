@@ -130,6 +130,8 @@ bool StiffnessIdentifier::start(const StiffnessTestSignal& signal, std::size_t a
   for (auto& per_axis : sum_x_) per_axis.fill({});
   for (auto& per_axis : sum_i_) per_axis.fill({});
   estimates_.fill(StiffnessEstimate{});
+  min_speed_hz_ = INFINITY;
+  max_speed_hz_ = -INFINITY;
   k_ = 0;
   running_ = true;
   done_ = false;
@@ -148,7 +150,7 @@ std::complex<double> StiffnessIdentifier::current_per_displacement(std::size_t a
 }
 
 void StiffnessIdentifier::step(const AxisArray& displacement_m, const AxisArray& current_A,
-                               AxisArray& injection_A) noexcept {
+                               double speed_hz, AxisArray& injection_A) noexcept {
   injection_A.fill(0.0);
   if (!running_) return;
   const std::size_t count = signal_.frequency_count;
@@ -167,6 +169,10 @@ void StiffnessIdentifier::step(const AxisArray& displacement_m, const AxisArray&
   for (std::size_t a = 0; a < axes_; ++a) injection_A[a] = injection;
 
   if (k_ >= settle_samples_ && k_ < window_end) {
+    // A non-finite speed counts as any speed: the overlap check then fails safe.
+    const double speed = std::isfinite(speed_hz) ? std::abs(speed_hz) : INFINITY;
+    min_speed_hz_ = std::min(min_speed_hz_, std::isfinite(speed) ? speed : 0.0);
+    max_speed_hz_ = std::max(max_speed_hz_, speed);
     // Periodic Hann window over the DFT's samples.
     const double n = static_cast<double>(k_ - settle_samples_);
     const double w =
@@ -196,6 +202,15 @@ void StiffnessIdentifier::finish() noexcept {
   for (std::size_t j = 0; j < count; ++j) omega[j] = 2.0 * std::numbers::pi * frequencies_hz_[j];
   // Single-sided amplitude of an exact-bin tone: 4 |sum| / N (Hann coherent gain 1/2).
   const double to_amplitude = 4.0 / static_cast<double>(window_samples_);
+  const double guard_hz = 2.0 / (static_cast<double>(window_samples_) * dt_s_);
+  bool overlap = false;
+  for (std::size_t j = 0; j < count; ++j) {
+    for (int order = 1; order <= kCheckedRotorOrders; ++order) {
+      const double f = frequencies_hz_[j];
+      overlap = overlap ||
+                (f >= order * min_speed_hz_ - guard_hz && f <= order * max_speed_hz_ + guard_hz);
+    }
+  }
   for (std::size_t a = 0; a < axes_; ++a) {
     std::array<std::complex<double>, kMaxTestFrequencies> h{};
     double smallest = INFINITY;
@@ -208,6 +223,8 @@ void StiffnessIdentifier::finish() noexcept {
                                           signal_.max_phase_residual_rad);
     e.min_displacement_m = std::isfinite(smallest) ? smallest : 0.0;
     if (!(std::isfinite(smallest) && smallest > 0.0)) e.valid = false;
+    e.rotor_harmonic_overlap = overlap;
+    if (overlap) e.valid = false;
     estimates_[a] = e;
   }
   running_ = false;

@@ -28,6 +28,11 @@
 // With white noise sigma on a signal of amplitude A the relative phasor error has standard
 // deviation (sigma / A) sqrt(6 / N) per real component, N = window_s / dt_s samples.
 //
+// Rotor harmonics: the synchronous response and the runout are far larger than the test tones'
+// share at their own frequencies, so an estimate whose test frequency lies within 2 bins of
+// orders 1 to kCheckedRotorOrders of the rotor speed (its range over the window) is invalid
+// (rotor_harmonic_overlap): choose the frequencies for the speed the identification runs at.
+//
 // Sequence: the amplitude ramps in over settle_s (a raised cosine, so no step excites the loop's
 // slow modes) and the loop settles; the DFT runs over window_s; the amplitude ramps out over
 // taper_s. Then the estimate is solved (a few flops) and the identifier is done.
@@ -46,6 +51,8 @@
 namespace ambd::control {
 
 inline constexpr std::size_t kMaxTestFrequencies = 4;
+/// Rotor orders a test frequency must stay 2 window bins away from (paper A: 1, 3, 5 dominate).
+inline constexpr int kCheckedRotorOrders = 5;
 
 /// What to inject and how to read it.
 struct StiffnessTestSignal {
@@ -65,12 +72,13 @@ struct StiffnessTestSignal {
 
 /// One axis's identified stiffness.
 struct StiffnessEstimate {
-  bool valid = false;               ///< finite, k_i non-zero, phase residual within the bound
-  double k_x_N_m = 0.0;             ///< displacement stiffness (positive for a biased AMB)
-  double k_i_N_A = 0.0;             ///< current stiffness
-  double phase_residual_rad = 0.0;  ///< the largest |arg(-h_j)| over the frequencies
-  double min_displacement_m = 0.0;  ///< the smallest test-tone displacement amplitude
-  double residual_N_m = 0.0;        ///< rms of k_x + k_i Re h_j + m w_j^2 (0 for 2 frequencies)
+  bool valid = false;  ///< finite, k_i non-zero, phase residual within the bound, no overlap
+  bool rotor_harmonic_overlap = false;  ///< a test frequency near a rotor harmonic (header)
+  double k_x_N_m = 0.0;                 ///< displacement stiffness (positive for a biased AMB)
+  double k_i_N_A = 0.0;                 ///< current stiffness
+  double phase_residual_rad = 0.0;      ///< the largest |arg(-h_j)| over the frequencies
+  double min_displacement_m = 0.0;      ///< the smallest test-tone displacement amplitude
+  double residual_N_m = 0.0;            ///< rms of k_x + k_i Re h_j + m w_j^2 (0 for 2 frequencies)
 };
 
 /// Real-time safe: the least-squares solution of k_x + k_i Re(h_j) = -m w_j^2 over the
@@ -91,10 +99,11 @@ class StiffnessIdentifier {
   bool start(const StiffnessTestSignal& signal, std::size_t axes) noexcept;
   /// Real-time safe: stops at once (no estimate); the injection is zero from now on.
   void abort() noexcept;
-  /// Real-time safe: one period. Reads the measured displacement and current, writes the test
-  /// current to add to each axis's command (zero when not running). When the last sample of
-  /// the taper is taken the estimates are solved and done() becomes true.
-  void step(const AxisArray& displacement_m, const AxisArray& current_A,
+  /// Real-time safe: one period. Reads the measured displacement and current and the rotor
+  /// speed, writes the test current to add to each axis's command (zero when not running).
+  /// When the last sample of the taper is taken the estimates are solved and done() becomes
+  /// true.
+  void step(const AxisArray& displacement_m, const AxisArray& current_A, double speed_hz,
             AxisArray& injection_A) noexcept;
 
   [[nodiscard]] bool running() const noexcept { return running_; }
@@ -127,6 +136,8 @@ class StiffnessIdentifier {
   std::uint64_t settle_samples_ = 0;
   std::uint64_t window_samples_ = 0;
   std::uint64_t taper_samples_ = 0;
+  double min_speed_hz_ = 0.0;  // over the DFT window
+  double max_speed_hz_ = 0.0;
   std::array<double, kMaxTestFrequencies> frequencies_hz_{};
   std::array<std::complex<double>, kMaxTestFrequencies> phasor_{};   // e^{j w_j k dt}
   std::array<std::complex<double>, kMaxTestFrequencies> advance_{};  // e^{j w_j dt}

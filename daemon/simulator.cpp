@@ -100,6 +100,7 @@ nlohmann::json identification_json(const control::StiffnessIdentificationStatus&
     axes.push_back({{"axis", plant.axis_names()[a]},
                     {"valid", e.valid},
                     {"adopted", st.adopted[a]},
+                    {"rotor_harmonic_overlap", e.rotor_harmonic_overlap},
                     {"k_x_N_m", e.k_x_N_m},
                     {"k_i_N_A", e.k_i_N_A},
                     {"phase_residual_deg", e.phase_residual_rad * 180.0 / std::numbers::pi},

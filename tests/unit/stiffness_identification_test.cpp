@@ -108,7 +108,7 @@ TEST(StiffnessIdentification, IdentifierReadsTheModelThroughASynchronousToneAndA
       x += xi.real();
       i += (xi * model_h(o, k_x, k_i)).real();
     }
-    id.step(AxisArray{x, -x}, AxisArray{i, -i}, injection);
+    id.step(AxisArray{x, -x}, AxisArray{i, -i}, 197.3, injection);
   }
   EXPECT_FALSE(id.running());
   for (std::size_t a = 0; a < 2; ++a) {
@@ -118,7 +118,7 @@ TEST(StiffnessIdentification, IdentifierReadsTheModelThroughASynchronousToneAndA
     EXPECT_NEAR(e.k_i_N_A / k_i, 1.0, 1e-3);
     EXPECT_NEAR(e.min_displacement_m, 0.6e-6, 0.6e-9);
   }
-  id.step(AxisArray{}, AxisArray{}, injection);  // done: no more test current
+  id.step(AxisArray{}, AxisArray{}, 197.3, injection);  // done: no more test current
   for (double v : injection) EXPECT_EQ(v, 0.0);
 }
 
@@ -130,7 +130,7 @@ TEST(StiffnessIdentification, InjectionRampsInHoldsAndRampsOut) {
   double peak_settle = 0.0, peak_window = 0.0, first = 1.0;
   AxisArray injection{};
   for (long k = 0; id.running(); ++k) {
-    id.step(AxisArray{1e-6, 1e-6}, AxisArray{0.01, 0.01}, injection);
+    id.step(AxisArray{1e-6, 1e-6}, AxisArray{0.01, 0.01}, 200.0, injection);
     if (k == 0) first = injection[0];
     const double v = std::abs(injection[0]);
     if (k < 1000) peak_settle = std::max(peak_settle, v);
@@ -154,10 +154,10 @@ CompoundControllerParams paper_a_controller() {
 }
 
 struct ClosedLoop {
-  ClosedLoop(double fx, double fi, bool noise, std::uint64_t seed)
+  ClosedLoop(double fx, double fi, bool noise, std::uint64_t seed, double speed_hz = 200.0)
       : plant(plant_params(fx, fi, noise), seed), controller(paper_a_controller()) {
     plant.place_rotor(0.0, 0.0);
-    plant.set_speed_hz(200.0);
+    plant.set_speed_hz(speed_hz);
   }
   static plant::PointMassParams plant_params(double fx, double fi, bool noise) {
     plant::PointMassParams p;
@@ -247,6 +247,30 @@ TEST(StiffnessIdentification, AnImplausibleOrUnwantedEstimateIsNotAdopted) {
     EXPECT_FALSE(st.adopted[0]);
     EXPECT_EQ(loop.controller.stiffness_compensation(0).params().k_x_N_m, kKx);
   }
+}
+
+// At 250/3 Hz the unbalance response sits on the 83.3 Hz test bin: refused, design values kept.
+TEST(StiffnessIdentification, ATestFrequencyOnARotorHarmonicGivesNoEstimate) {
+  for (const double speed_hz : {250.0 / 3.0, 250.0 / 9.0 + 1.0}) {  // 1x on it; 3x 1 bin off
+    ClosedLoop loop(1.2, 0.8, false, 3, speed_hz);
+    loop.run(5000);
+    ASSERT_TRUE(loop.controller.start_stiffness_identification({}));
+    loop.run(4500);
+    const StiffnessIdentificationStatus& st = loop.controller.stiffness_identification_status();
+    EXPECT_TRUE(st.estimates[0].rotor_harmonic_overlap) << speed_hz;
+    EXPECT_FALSE(st.estimates[0].valid);
+    EXPECT_FALSE(st.adopted[0]);
+    EXPECT_EQ(loop.controller.stiffness_compensation(0).params().k_x_N_m, kKx);
+  }
+  ClosedLoop slow_roll(1.2, 0.8, false, 3, 2.0);  // 5x at 10 Hz: clear of 23.3 Hz
+  slow_roll.run(5000);
+  ASSERT_TRUE(slow_roll.controller.start_stiffness_identification({}));
+  slow_roll.run(4500);
+  const StiffnessEstimate& e = slow_roll.controller.stiffness_identification_status().estimates[0];
+  EXPECT_FALSE(e.rotor_harmonic_overlap);
+  ASSERT_TRUE(e.valid);
+  EXPECT_NEAR(e.k_x_N_m / (1.2 * kKx), 1.0, 0.01);
+  EXPECT_NEAR(e.k_i_N_A / (0.8 * kKi), 1.0, 0.01);
 }
 
 TEST(StiffnessIdentification, ControllerNamesWhatItCannotIdentify) {
