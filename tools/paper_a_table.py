@@ -276,8 +276,9 @@ def main():
     L.append("Sensor noise on (0.05 um, 2 mA rms, white): the harmonic levels of short windows are"
              " set by the noise (about -10 dB re 1 N at 3x and 5x in 0.1 s windows under PID),"
              " so the final levels are read over the last 1 s, and the PID-only reference over"
-             " the 1 s before switching on. Plant stiffnesses off: the controller keeps its"
-             " design values (`design_plant`), the plant is overridden.")
+             " the 1 s before switching on. Plant stiffnesses off: the plant is overridden; the"
+             " controller starts from its design values (`design_plant`) and, where the row"
+             " says so, identifies the plant's before switching on.")
     L.append("")
     L.append("| scenario | plant k_x / k_i vs design | identified k_x / k_i (x axis) error |"
              " PID only force 1x / 3x / 5x | compound force 1x / 3x / 5x |"
