@@ -44,6 +44,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
   (void)root.string("description", "");
   (void)root.choice("rig", {"sim"}, "sim");
   c.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, 1L << 62));
+  c.computation_delay_samples =
+      static_cast<int>(root.integer("computation_delay_samples", 1, 0, 16));
 
   // rt first: the period is needed to build the plant and the controller.
   if (auto rt = root.optional_object("rt")) {

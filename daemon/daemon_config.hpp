@@ -24,6 +24,10 @@ inline constexpr const char* kDefaultConfigFile = "config/ambd.json";
 struct DaemonConfig {
   std::string file;
   std::uint64_t seed = 1;
+  /// The sim rig's computation delay [periods] (a scenario's computation_delay_samples): the
+  /// command computed from sample k acts from sample k + 1 + this. Default 1, what the shipped
+  /// controllers and theta schedules are designed for.
+  int computation_delay_samples = 1;
   LoopConfig loop{};
   std::unique_ptr<plant::Plant> plant;
   std::unique_ptr<control::Controller> controller;
@@ -33,7 +37,7 @@ struct DaemonConfig {
   /// the loop clock from the start).
   bool fault_injection_enabled = false;
   std::vector<FaultSpec> faults;
-  RecordsConfig records{};           ///< event log, counters, trip captures (records.hpp)
+  RecordsConfig records{};  ///< event log, counters, trip captures (records.hpp)
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -13,8 +14,11 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "control/compensation_control.hpp"
 #include "daemon/daemon_config.hpp"
+#include "daemon/operator_script.hpp"
 #include "daemon/plant_params.hpp"
 #include "daemon/records.hpp"
 #include "daemon/rt_loop.hpp"
@@ -113,8 +117,21 @@ int run_daemon(const RunOptions& options) {
   log(kInfo, "records: event log " + records.event_log_path().string() + ", state " +
                  records.state_dir().string());
 
+  // Checked now, against the plant and controller, so a bad script stops the start (exit 2).
+  const std::vector<sim::TimedCommand> script =
+      options.script_path.empty()
+          ? std::vector<sim::TimedCommand>{}
+          : load_operator_script(
+                options.script_path, *cfg.plant,
+                dynamic_cast<const control::CompensationControl*>(cfg.controller.get()));
+  const bool script_levitates =
+      std::any_of(script.begin(), script.end(),
+                  [](const sim::TimedCommand& c) { return c.kind == sim::CommandKind::kLevitate; });
+  std::size_t next_script_command = 0;
+
   SimRigConfig rig_config;
   rig_config.spin_for_loop_faults = true;
+  rig_config.delay_samples = cfg.computation_delay_samples;
   SimRig rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
   std::unique_ptr<FaultInjector> faults;
   if (cfg.fault_injection_enabled && !cfg.faults.empty()) {
@@ -167,7 +184,7 @@ int run_daemon(const RunOptions& options) {
     shutdown_at = Clock::now();
     log(kInfo, why + ": landing, then exit (waiting at most " +
                    std::to_string(options.land_timeout_s) + " s for idle)");
-    if (!coils_off_and_settled(status) || options.levitate) {
+    if (!coils_off_and_settled(status) || options.levitate || script_levitates) {
       (void)commands->try_push(supervisor::OperatorCommand::land(next_id++));
     }
   };
@@ -196,6 +213,14 @@ int run_daemon(const RunOptions& options) {
       log(kErr, std::string("sigtimedwait: ") + std::strerror(errno));
       exit_code = 1;
       break;
+    }
+    while (!shutting_down && next_script_command < script.size() &&
+           script[next_script_command].t_s <= seconds_since(started)) {
+      const sim::TimedCommand& c = script[next_script_command++];
+      const auto command = operator_command(c, next_id++);
+      const bool queued = command && commands->try_push(*command);
+      log(queued ? kInfo : kWarning,
+          "script: " + c.name + (queued ? "" : " not queued (command queue full)"));
     }
     if (!shutting_down && duration_s && seconds_since(started) >= *duration_s) {
       begin_shutdown("duration reached");

@@ -10,6 +10,8 @@ namespace ambd::daemon {
 struct RunOptions {
   std::string config_path;           ///< default kDefaultConfigFile
   bool levitate = false;             ///< send levitate as the first operator command
+  /// Operator commands to send at their times from the start (daemon/operator_script.hpp).
+  std::string script_path;
   std::optional<double> duration_s;  ///< overrides the config's duration_s
   /// After SIGTERM/SIGINT (or the duration): how long to wait for the landing to reach idle.
   double land_timeout_s = 2.0;

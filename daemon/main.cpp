@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
       "--config", run_options.config_path,
       std::string("daemon config (default ") + ambd::daemon::kDefaultConfigFile + ")");
   run_cmd->add_flag("--levitate", run_options.levitate, "send levitate at start");
+  run_cmd->add_option("--script", run_options.script_path,
+                      "operator commands to send at their times (JSON, docs/daemon.md)");
   CLI::Option* duration_opt =
       run_cmd->add_option("--duration-s", run_duration_s, "land and exit after this many seconds")
           ->check(CLI::PositiveNumber);

@@ -37,6 +37,20 @@ std::size_t axis_index(ObjectReader& r, const plant::Plant& plant) {
   r.fail("axis", "must be one of this plant's axes " + list + ", got \"" + name + "\"");
 }
 
+// The signals a report records (simulator.cpp): sensed displacement and current reference per
+// axis, then the plant's own.
+bool has_signal(const plant::Plant& plant, const std::string& name) {
+  for (const auto& a : plant.axis_names()) {
+    if (name == a || name == "i_ref_" + a) return true;
+  }
+  for (const auto& n : plant.signal_names()) {
+    if (name == n) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s,
                           const control::CompensationControl* compensation, bool supervised) {
   TimedCommand c;
@@ -45,9 +59,8 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
                                 "enable_compensation", "disable_compensation", "calibrate_runout",
                                 "set_notch_theta", "set_speed", "reset", "identify_stiffness"});
   const bool operator_only = c.name == "set_speed" || c.name == "reset";
-  const bool unsupervised_only =
-      c.name == "reference" || c.name == "reference_sine" || c.name == "set_notch_theta" ||
-      c.name == "identify_stiffness";
+  const bool unsupervised_only = c.name == "reference" || c.name == "reference_sine" ||
+                                 c.name == "set_notch_theta" || c.name == "identify_stiffness";
   if (operator_only && !supervised) {
     r.fail("command", "\"" + c.name + "\" is an operator command: needs \"supervisor\"");
   }
@@ -127,20 +140,6 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
   r.finish();
   return c;
 }
-
-// The signals a report records (simulator.cpp): sensed displacement and current reference per
-// axis, then the plant's own.
-bool has_signal(const plant::Plant& plant, const std::string& name) {
-  for (const auto& a : plant.axis_names()) {
-    if (name == a || name == "i_ref_" + a) return true;
-  }
-  for (const auto& n : plant.signal_names()) {
-    if (name == n) return true;
-  }
-  return false;
-}
-
-}  // namespace
 
 double Scenario::speed_hz_at(double t_s) const noexcept {
   if (speed_profile.empty()) return 0.0;

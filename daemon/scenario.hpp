@@ -7,10 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "control/compensation_control.hpp"
 #include "control/controller.hpp"
 #include "control/plant/plant.hpp"
 #include "control/stiffness_identification_control.hpp"
 #include "daemon/fault_spec.hpp"
+#include "daemon/json_reader.hpp"
 #include "daemon/rt_loop.hpp"
 #include "supervisor/config.hpp"
 
@@ -64,6 +66,13 @@ struct SupervisedSetup {
   daemon::LoopConfig loop;            ///< limiter and sanity checks (rate: the scenario's)
   double motor_accel_hz_per_s = 0.0;  ///< the sim motor's limit (default: the supervisor's)
 };
+
+/// One entry of a "commands" list (docs/scenario.md): t_s within [0, duration_s], the command
+/// and its keys, checked against the plant (axis names) and the controller (compensation
+/// commands need one). supervised: the operator-command form (set_speed, reset; no reference,
+/// set_notch_theta or identify_stiffness). Throws config::ConfigError naming the key.
+TimedCommand read_command(config::ObjectReader r, const plant::Plant& plant, double duration_s,
+                          const control::CompensationControl* compensation, bool supervised);
 
 /// Step-response figures of one signal over a window that starts at the step.
 struct StepResponseSpec {

@@ -7,6 +7,7 @@
 
 #include "control/compensation_control.hpp"
 #include "daemon/fault_injector.hpp"
+#include "daemon/operator_script.hpp"
 #include "daemon/report_windows.hpp"
 #include "daemon/rt_loop.hpp"
 #include "daemon/sim_rig.hpp"
@@ -22,30 +23,6 @@ using supervisor::State;
 constexpr double kDivergedDisplacement_m = 0.01;
 // Loop notices of one kind reported as events, at most (the rest are counted).
 constexpr int kNoticeEventsPerKind = 20;
-
-supervisor::OperatorCommand operator_command(const TimedCommand& c, std::uint32_t id) {
-  using supervisor::OperatorCommand;
-  switch (c.kind) {
-    case CommandKind::kLevitate:
-      return OperatorCommand::levitate(id);
-    case CommandKind::kLand:
-      return OperatorCommand::land(id);
-    case CommandKind::kEnableCompensation:
-      return OperatorCommand::enable_compensation({}, id);
-    case CommandKind::kDisableCompensation:
-      return OperatorCommand::disable_compensation(id);
-    case CommandKind::kSetSpeed:
-      return OperatorCommand::set_speed(c.speed_hz, id);
-    default:
-      return OperatorCommand::reset(id);
-  }
-}
-
-bool is_operator_command(CommandKind k) {
-  return k == CommandKind::kLevitate || k == CommandKind::kLand ||
-         k == CommandKind::kEnableCompensation || k == CommandKind::kDisableCompensation ||
-         k == CommandKind::kSetSpeed || k == CommandKind::kReset;
-}
 
 Event event_of(const daemon::LoopEvent& e) {
   Event out;
@@ -201,10 +178,10 @@ SimulationResult run_supervised(Scenario& s) {
     while (next_command < s.commands.size() && s.commands[next_command].t_s <= t + 0.5 * Ts) {
       const TimedCommand& c = s.commands[next_command++];
       Event e{t, "command", {{"command", c.name}}};
-      if (is_operator_command(c.kind)) {
+      if (const auto command = daemon::operator_command(c, next_id)) {
         if (c.kind == CommandKind::kSetSpeed) e.detail["speed_hz"] = c.speed_hz;
-        e.detail["id"] = next_id;
-        e.detail["queued"] = commands->try_push(operator_command(c, next_id++));
+        e.detail["id"] = next_id++;
+        e.detail["queued"] = commands->try_push(*command);
       } else if (c.kind == CommandKind::kCalibrateRunout) {
         e.detail["duration_s"] = c.duration_s;
         e.detail["accepted"] = compensation->start_runout_calibration();
