@@ -13,6 +13,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
+# sd_notify(3): READY/STATUS/WATCHDOG/STOPPING to systemd (daemon/systemd_notify.cpp).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # One warning set for every target of ours.
 add_library(ambd_warnings INTERFACE)
@@ -44,12 +47,21 @@ list(FILTER AMBD_DAEMON_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(ambd_daemon STATIC ${AMBD_DAEMON_SOURCES})
 target_link_libraries(ambd_daemon PUBLIC ambd_control ambd_supervisor nlohmann_json::nlohmann_json
                                   Threads::Threads
-                                  PRIVATE ambd_warnings)
+                                  PRIVATE ambd_warnings PkgConfig::LIBSYSTEMD)
 target_compile_definitions(ambd_daemon PUBLIC
                            AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_executable(ambd daemon/main.cpp)
 target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)
+
+# `cmake --install build/release` (prefix /usr/local, which config/ambd.service assumes): the
+# binary, the shipped configs the service starts with, the unit and its sysusers.d entry.
+# Creating the user and enabling the unit are left to the operator (docs/daemon.md, "Install").
+install(TARGETS ambd RUNTIME DESTINATION bin)
+install(DIRECTORY config/ DESTINATION share/ambd/config FILES_MATCHING PATTERN "*.json")
+install(FILES config/ambd.service DESTINATION lib/systemd/system)
+install(FILES config/ambd-sysusers.conf DESTINATION lib/sysusers.d RENAME ambd.conf)
+install(FILES docs/daemon.md DESTINATION share/doc/ambd)
 
 if(AMBD_BUILD_TESTS)
   enable_testing()

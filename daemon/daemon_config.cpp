@@ -88,6 +88,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
     c.loop.rate_hz = rt->number("rate_hz", c.loop.rate_hz, {100.0, 100000.0});
     c.loop.rt.priority = static_cast<int>(rt->integer("priority", c.loop.rt.priority, 1, 99));
     c.loop.rt.cpu = static_cast<int>(rt->integer("cpu", c.loop.rt.cpu, -1, 1023));
+    c.loop.allow_non_realtime = rt->boolean("allow_non_realtime", false);
     rt->finish();
   }
   const double period_s = 1.0 / c.loop.rate_hz;

@@ -17,6 +17,7 @@
 #include "daemon/plant_params.hpp"
 #include "daemon/rt_loop.hpp"
 #include "daemon/sim_rig.hpp"
+#include "daemon/systemd_notify.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::daemon {
@@ -131,6 +132,16 @@ int run_daemon(const RunOptions& options) {
 
   std::atomic<bool> stop{false};
   std::thread rt([&] { loop.run(stop); });
+  // "ambd-rt" in ps -L / top -H, and for tests that freeze this one thread.
+  (void)pthread_setname_np(rt.native_handle(), "ambd-rt");
+  SystemdNotifier notifier;
+  ServiceNotifications service(notifier);
+  if (notifier.enabled()) {
+    log(kInfo, notifier.watchdog_timeout_s()
+                   ? "systemd: notify socket, watchdog " +
+                         std::to_string(*notifier.watchdog_timeout_s()) + " s"
+                   : std::string("systemd: notify socket, no watchdog"));
+  }
 
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
@@ -147,6 +158,7 @@ int run_daemon(const RunOptions& options) {
   auto begin_shutdown = [&](const std::string& why) {
     shutting_down = true;
     shutdown_at = Clock::now();
+    service.stopping(why);
     log(kInfo, why + ": landing, then exit (waiting at most " +
                    std::to_string(options.land_timeout_s) + " s for idle)");
     if (!coils_off_and_settled(status) || options.levitate) {
@@ -156,6 +168,7 @@ int run_daemon(const RunOptions& options) {
 
   for (;;) {
     const int sig = sigtimedwait(&signals, nullptr, &poll);
+    const int wait_errno = errno;  // before anything below (logging, sd_notify) can change it
     LoopEvent e;
     while (events->try_pop(e)) log_event(e, overruns_logged);
     TelemetryRecord rec;
@@ -163,6 +176,7 @@ int run_daemon(const RunOptions& options) {
       // No telemetry consumer yet: keep the ring flowing.
     }
     (void)status_box->try_read(status);
+    service.update(seconds_since(started), status);
 
     if (sig == SIGTERM || sig == SIGINT) {
       const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
@@ -172,8 +186,8 @@ int run_daemon(const RunOptions& options) {
         break;
       }
       begin_shutdown(name);
-    } else if (sig < 0 && errno != EAGAIN && errno != EINTR) {
-      log(kErr, std::string("sigtimedwait: ") + std::strerror(errno));
+    } else if (sig < 0 && wait_errno != EAGAIN && wait_errno != EINTR) {
+      log(kErr, std::string("sigtimedwait: ") + std::strerror(wait_errno));
       exit_code = 1;
       break;
     }
@@ -197,6 +211,7 @@ int run_daemon(const RunOptions& options) {
       }
     }
   }
+  service.stopping(exit_code == 0 ? "exit" : "forced exit");
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out
   LoopEvent e;

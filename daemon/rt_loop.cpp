@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "daemon/realtime_policy.hpp"
+
 namespace ambd::daemon {
 namespace {
 
@@ -136,6 +138,15 @@ void RtLoop::notice(LoopNotice what, double now_s, double value) noexcept {
   (void)channels_.events.try_push(e);
 }
 
+void RtLoop::refuse(const supervisor::OperatorCommand& command, supervisor::Reason why,
+                    double now_s) noexcept {
+  LoopEvent e;
+  e.kind = LoopEvent::Kind::kReply;
+  e.reply = {.id = command.id, .type = command.type, .accepted = false, .reason = why};
+  e.t_s = now_s;
+  (void)channels_.events.try_push(e);
+}
+
 void RtLoop::push_events(double now_s) noexcept {
   for (const supervisor::Event& ev : decision_.events) {
     LoopEvent e;
@@ -176,8 +187,13 @@ void RtLoop::period(double now_s) noexcept {
   in.overrun_streak = overrun_streak_;
   supervisor::OperatorCommand command;
   if (channels_.commands.try_pop(command)) {
-    in.command = command;
     ++status_.commands_taken;
+    if (command.type == supervisor::CommandType::kLevitate &&
+        !levitation_permitted(rig_.backend(), status_.realtime, config_.allow_non_realtime)) {
+      refuse(command, supervisor::Reason::kNotRealtime, now_s);
+    } else {
+      in.command = command;
+    }
   }
   decision_ = supervisor_.update(now_s, in);
 
@@ -256,6 +272,12 @@ void RtLoop::run(const std::atomic<bool>& stop) {
                  "<4>ambd: running WITHOUT real-time guarantees (SCHED_OTHER%s); fine for the "
                  "sim rig, not for a real one\n",
                  rt.memory_locked ? ", memory locked" : ", memory not locked");
+    if (!levitation_permitted(rig_.backend(), false, config_.allow_non_realtime)) {
+      std::fprintf(stderr,
+                   "<3>ambd: %s rig without real time: levitate will be refused "
+                   "(rt.allow_non_realtime is false)\n",
+                   rig_.backend());
+    }
   }
   status_.running = true;
   publish_status();

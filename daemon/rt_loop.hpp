@@ -37,6 +37,9 @@ struct LoopConfig {
   RtSetupRequest rt{};
   LimiterConfig limiter{};
   SanityConfig sanity{};
+  /// Let a real rig (backend other than "sim") levitate without real-time scheduling
+  /// (daemon/realtime_policy.hpp). Off: such a levitate is refused with Reason::kNotRealtime.
+  bool allow_non_realtime = false;
 };
 
 /// One period as the telemetry thread sees it.
@@ -123,6 +126,8 @@ class RtLoop {
   void limit(std::array<bool, control::kMaxAxes>& saturated) noexcept;
   void push_events(double now_s) noexcept;
   void notice(LoopNotice what, double now_s, double value) noexcept;
+  void refuse(const supervisor::OperatorCommand& command, supervisor::Reason why,
+              double now_s) noexcept;
   void open_coils() noexcept;
 
   Rig& rig_;

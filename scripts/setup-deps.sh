@@ -10,6 +10,9 @@ packages=(
   libcli11-dev         # command-line parsing
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  libsystemd-dev       # sd_notify: READY/STATUS/WATCHDOG to systemd
+  systemd              # systemd-analyze: the test that verifies config/ambd.service
+  rt-tests             # cyclictest: tests/bench/latency_vs_cyclictest.sh
 )
 
 missing=()

@@ -58,6 +58,8 @@ std::string_view to_string(Reason reason) noexcept {
       return "invalid_parts";
     case Reason::kPreempted:
       return "preempted";
+    case Reason::kNotRealtime:
+      return "not_realtime";
   }
   return "invalid";
 }
@@ -95,6 +97,7 @@ int severity(Reason reason) noexcept {
     case Reason::kSpeedOutOfRange:
     case Reason::kInvalidParts:
     case Reason::kPreempted:
+    case Reason::kNotRealtime:
       return 0;
   }
   return 0;
@@ -130,6 +133,7 @@ bool is_command(Reason reason) noexcept {
     case Reason::kSpeedOutOfRange:
     case Reason::kInvalidParts:
     case Reason::kPreempted:
+    case Reason::kNotRealtime:
       return false;
   }
   return false;

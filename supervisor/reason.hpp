@@ -39,6 +39,7 @@ enum class Reason : std::uint8_t {
   kSpeedOutOfRange,  ///< set_speed: not finite or outside [0, max_hz]
   kInvalidParts,     ///< enable_compensation: no part, or stiffness without notch
   kPreempted,        ///< an automatic transition happened in the same period
+  kNotRealtime,      ///< levitate: a real rig without real-time scheduling (daemon's rule)
 };
 
 [[nodiscard]] std::string_view to_string(Reason reason) noexcept;

@@ -191,6 +191,7 @@ bool Supervisor::occurring(Reason event, double now, const SupervisorInputs& in,
     case Reason::kSpeedOutOfRange:
     case Reason::kInvalidParts:
     case Reason::kPreempted:
+    case Reason::kNotRealtime:
       return false;
   }
   return false;
@@ -273,6 +274,7 @@ double Supervisor::value_of(Reason event, double now, const SupervisorInputs& in
     case Reason::kSpeedOutOfRange:
     case Reason::kInvalidParts:
     case Reason::kPreempted:
+    case Reason::kNotRealtime:
       return 0.0;
   }
   return 0.0;

@@ -21,3 +21,8 @@ find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_subdirectory(bench)
 endif()
+
+# config/ambd.service: systemd-analyze verify (against the built binary) and security exposure.
+add_test(NAME systemd_unit
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd/check_unit.sh $<TARGET_FILE:ambd>
+                 ${PROJECT_SOURCE_DIR}/config)

@@ -152,6 +152,8 @@ TEST(RtLoop, LimiterClampsSlewsAndStopsNonFiniteCurrents) {
   lc.rate_hz = 10000.0;
   lc.limiter.current_limit_A = 2.0;
   lc.limiter.slew_A_per_s = 1000.0;  // 0.1 A per period
+  // Not the sim rig, and no RT set-up (period() called directly): levitate needs the opt-in.
+  lc.allow_non_realtime = true;
   auto commands = std::make_unique<CommandQueue>();
   auto events = std::make_unique<EventQueue>();
   auto telemetry = std::make_unique<TelemetryRing>();

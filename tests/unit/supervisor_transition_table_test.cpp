@@ -125,6 +125,7 @@ void stimulate(Bench& b, const Transition& row) {
     case Reason::kSpeedOutOfRange:
     case Reason::kInvalidParts:
     case Reason::kPreempted:
+    case Reason::kNotRealtime:
       ADD_FAILURE() << to_string(row.event) << " is not an event of the table";
       return;
   }
@@ -169,6 +170,7 @@ double expected_delay_s(const Transition& row, const SupervisorConfig& c) {
     case Reason::kSpeedOutOfRange:
     case Reason::kInvalidParts:
     case Reason::kPreempted:
+    case Reason::kNotRealtime:
       return 0.0;  // the same period
   }
   return 0.0;

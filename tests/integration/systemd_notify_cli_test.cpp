@@ -1,0 +1,159 @@
+// `ambd run` under a service manager's notify socket: the real binary, a real unix datagram
+// socket as NOTIFY_SOCKET, WATCHDOG_USEC as systemd sets it. It must say READY=1, STATUS= with
+// the state, WATCHDOG=1 while it runs, STOPPING=1 at the end; and when its RT thread (alone) is
+// frozen -- stopped with ptrace, no hook in the daemon -- the pings must stop while the main
+// thread goes on, and come back when the thread does.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/ptrace.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "cli_run.hpp"
+#include "tests/notify_socket.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ambd::test::count_lines;
+using ambd::test::Notification;
+using ambd::test::NotifyCollector;
+using ambd::test::NotifySocket;
+using ambd::test::ScopedEnv;
+
+constexpr double kWatchdog_s = 0.2;  // WATCHDOG_USEC: pings every 100 ms
+constexpr double kPoll_s = 0.02;     // the daemon's main-loop poll
+
+std::size_t pings_after(const std::vector<Notification>& all, double t_s) {
+  std::size_t n = 0;
+  for (const Notification& m : all) n += m.t_s > t_s && m.text == "WATCHDOG=1" ? 1 : 0;
+  return n;
+}
+
+// The service manager's side: the socket, read on its own thread, and the environment systemd
+// gives a Type=notify service with WatchdogSec= (children started now inherit it).
+struct Manager {
+  NotifySocket socket;
+  NotifyCollector collector{socket};
+  ScopedEnv notify{"NOTIFY_SOCKET", socket.path()};
+  ScopedEnv watchdog{"WATCHDOG_USEC", std::to_string(static_cast<long>(kWatchdog_s * 1e6))};
+};
+
+TEST(SystemdNotifyCli, RunSendsReadyStatusWatchdogAndStopping) {
+  Manager m;
+  ASSERT_TRUE(m.socket.ok()) << m.socket.path();
+  NotifyCollector& collector = m.collector;
+
+  const ambd::test::CliRun r = ambd::test::run_ambd("run --levitate --duration-s 1.5");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("systemd: notify socket, watchdog 0.2"), std::string::npos) << r.output;
+  ASSERT_TRUE(collector.wait_for("STOPPING=1", 2.0));
+  const std::vector<Notification> all = collector.received();
+  ASSERT_FALSE(all.empty());
+
+  // READY=1 first (with the state of its first periods), once.
+  EXPECT_EQ(all.front().text.rfind("READY=1\nSTATUS=", 0), 0u) << all.front().text;
+  EXPECT_EQ(count_lines(all, "READY=1"), 1u);
+  // STATUS= followed the supervisor up, and down again after STOPPING=1.
+  const std::size_t none = all.size();
+  std::size_t levitated = none, stopping = none, idle_again = none;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::string& t = all[i].text;
+    if (t.rfind("STATUS=levitated", 0) == 0 && levitated == none) levitated = i;
+    if (t.rfind("STOPPING=1\nSTATUS=stopping: duration reached", 0) == 0) stopping = i;
+    if (t.rfind("STATUS=idle", 0) == 0 && stopping != none && i > stopping) idle_again = i;
+  }
+  EXPECT_LT(levitated, stopping);
+  EXPECT_LT(stopping, idle_again);
+  EXPECT_EQ(count_lines(all, "STOPPING=1"), 1u);
+  // A ping per 100 ms of the daemon's life (1.5 s, then the landing: 0.3 s, at most 2 s); a
+  // loaded machine may delay some, never add any.
+  const std::size_t pings = count_lines(all, "WATCHDOG=1");
+  EXPECT_GE(pings, 5u);
+  EXPECT_LE(pings, 36u);
+}
+
+// The daemon's thread named "ambd-rt" (daemon_run names it), or -1.
+pid_t rt_thread_of(pid_t pid) {
+  for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(pid) + "/task")) {
+    std::string comm;
+    std::getline(std::ifstream(task.path() / "comm"), comm);
+    if (comm == "ambd-rt") return static_cast<pid_t>(std::stol(task.path().filename().string()));
+  }
+  return -1;
+}
+
+TEST(SystemdNotifyCli, FrozenRtThreadStopsTheWatchdogPings) {
+  Manager m;
+  ASSERT_TRUE(m.socket.ok()) << m.socket.path();
+  NotifyCollector& collector = m.collector;
+  const fs::path log = ambd::test::scratch_path("ambd_notify_cli", "frozen.log");
+
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDOUT_FILENO);
+    dup2(fd, STDERR_FILENO);
+    execl(AMBD_BINARY, AMBD_BINARY, "run", "--duration-s", "30", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto log_text = [&] {
+    std::ifstream in(log);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  auto stop_daemon = [&] {
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+
+  ASSERT_TRUE(collector.wait_for("READY=1", 10.0)) << log_text();
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  const std::size_t pings_alive = count_lines(collector.received(), "WATCHDOG=1");
+  EXPECT_GE(pings_alive, 3u);
+
+  const pid_t tid = rt_thread_of(pid);
+  ASSERT_GT(tid, 0) << log_text();
+  if (ptrace(PTRACE_SEIZE, tid, nullptr, nullptr) != 0) {
+    const int err = errno;
+    stop_daemon();
+    GTEST_SKIP() << "ptrace refused here (" << std::strerror(err) << "): cannot freeze one thread";
+  }
+  ASSERT_EQ(ptrace(PTRACE_INTERRUPT, tid, nullptr, nullptr), 0) << std::strerror(errno);
+  int st = 0;
+  ASSERT_EQ(waitpid(tid, &st, __WALL), tid);
+  ASSERT_TRUE(WIFSTOPPED(st));
+  const double frozen_at_s = collector.now_s();
+
+  // Frozen for 1.2 s, six watchdog timeouts: at most the one ping already due for the last
+  // periods, within a ping interval and a poll of the freeze; then none.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  const std::vector<Notification> during = collector.received();
+  EXPECT_LE(pings_after(during, frozen_at_s), 1u);
+  EXPECT_EQ(pings_after(during, frozen_at_s + kWatchdog_s / 2 + kPoll_s + 0.05), 0u);
+  EXPECT_EQ(kill(pid, 0), 0);  // the process, and its main thread, still there
+  EXPECT_EQ(count_lines(during, "STOPPING=1"), 0u);
+
+  ASSERT_EQ(ptrace(PTRACE_DETACH, tid, nullptr, nullptr), 0) << std::strerror(errno);
+  const double thawed_at_s = collector.now_s();
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  EXPECT_GE(pings_after(collector.received(), thawed_at_s), 2u);
+
+  EXPECT_EQ(stop_daemon(), 0) << log_text();
+  EXPECT_TRUE(collector.wait_for("STOPPING=1", 2.0));
+}
+
+}  // namespace
