@@ -2,14 +2,16 @@
 # The RT loop's wake-up latency beside cyclictest's (Debian's rt-tests), on this machine, in this
 # script: `ambd run` on the sim rig (levitated) at the config's rate and SCHED_FIFO priority,
 # then cyclictest at the same priority and interval (one thread, mlockall, clock_nanosleep;
-# --default-system: it leaves /dev/cpu_dma_latency alone, as ambd does), ROUNDS times in turn. Prints p50/p99/max of both and the ratios ambd / cyclictest; the goal
+# --default-system: it leaves /dev/cpu_dma_latency alone, as ambd does), ROUNDS times in turn
+# (MODE=sequential), or both at once (MODE=concurrent: each sees the same machine stalls, and
+# they can delay each other by a few us when both wake on one CPU). Prints p50/p99/max of both and the ratios ambd / cyclictest; the goal
 # is p99 and max within 1.2x. Both figures are wake-up minus deadline, in 1 us bins, and the
 # quantiles are read the same way (the upper edge of the bin that holds rank floor(q (n-1)) + 1).
 #
 # Usage: tests/bench/latency_vs_cyclictest.sh [AMBD_BINARY]
 #   (default build/release/ambd, else build/ci/ambd)
-# Environment: DURATION_S (each run, default 20), ROUNDS (default 1), CONFIG (default
-#   config/ambd.json). Needs SCHED_FIFO (root, or RLIMIT_RTPRIO) for a meaningful comparison.
+# Environment: DURATION_S (each run, default 20), ROUNDS (default 1), MODE (sequential or
+#   concurrent, default sequential), CONFIG (default config/ambd.json). Needs SCHED_FIFO (root, or RLIMIT_RTPRIO) for a meaningful comparison.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 ambd="${1:-}"
@@ -23,6 +25,8 @@ command -v cyclictest >/dev/null || { echo "no cyclictest (scripts/setup-deps.sh
 config="${CONFIG:-$root/config/ambd.json}"
 duration_s="${DURATION_S:-20}"
 rounds="${ROUNDS:-1}"
+mode="${MODE:-sequential}"
+case "$mode" in sequential | concurrent) ;; *) echo "MODE is sequential or concurrent"; exit 2 ;; esac
 
 prio="$(sed -n 's/.*"priority": *\([0-9][0-9]*\).*/\1/p' "$config" | head -1)"
 rate_hz="$(sed -n 's/.*"rate_hz": *\([0-9][0-9]*\).*/\1/p' "$config" | head -1)"
@@ -34,11 +38,18 @@ trap 'rm -rf "$tmp"' EXIT
 echo "machine: $(nproc) CPUs, $(uname -r), load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "ambd: $ambd run --config $config --levitate --duration-s $duration_s"
 echo "cyclictest: cyclictest -p $prio -i $interval_us -m -q -D ${duration_s}s --default-system --histogram=10000"
-echo "(SCHED_FIFO $prio, ${interval_us} us interval, $rounds round(s) of ${duration_s} s each, one after the other)"
+echo "(SCHED_FIFO $prio, ${interval_us} us interval, $rounds round(s) of ${duration_s} s each, $mode)"
+
+run_ambd() {
+  "$ambd" run --config "$config" --levitate --duration-s "$duration_s" > "$tmp/ambd.log" 2>&1
+}
+run_cyclictest() {
+  cyclictest -p "$prio" -i "$interval_us" -m -q -D "${duration_s}s" --default-system \
+    --histogram=10000 > "$tmp/cyclictest.log" 2>&1
+}
 
 # "p50 p99 max" [us] of ambd's final status line.
 ambd_figures() {
-  "$ambd" run --config "$config" --levitate --duration-s "$duration_s" > "$tmp/ambd.log" 2>&1
   local line
   line="$(grep 'stopped: ' "$tmp/ambd.log" | tail -1)"
   if ! grep -q 'SCHED_FIFO' <<<"$line"; then
@@ -49,8 +60,6 @@ ambd_figures() {
 
 # "p50 p99 max" [us] of one cyclictest thread, from its histogram.
 cyclictest_figures() {
-  cyclictest -p "$prio" -i "$interval_us" -m -q -D "${duration_s}s" --default-system \
-    --histogram=10000 > "$tmp/cyclictest.log" 2>&1
   awk '
     /^[0-9]+[ \t]+[0-9]+/ { n[$1 + 0] = $2 + 0; total += $2; if ($1 + 0 > top) top = $1 + 0; next }
     /^# Max Latencies:/ { max = $4 + 0 }
@@ -67,6 +76,15 @@ cyclictest_figures() {
 : > "$tmp/ambd.txt"
 : > "$tmp/cyclictest.txt"
 for ((r = 1; r <= rounds; r++)); do
+  if [ "$mode" = concurrent ]; then
+    run_cyclictest &
+    ct_pid=$!
+    run_ambd
+    wait "$ct_pid"
+  else
+    run_ambd
+    run_cyclictest
+  fi
   a="$(ambd_figures)"
   c="$(cyclictest_figures)"
   [ -n "$a" ] || { echo "no latency line from ambd:"; cat "$tmp/ambd.log"; exit 1; }
