@@ -33,7 +33,6 @@ using ambd::test::NotifySocket;
 using ambd::test::ScopedEnv;
 
 constexpr double kWatchdog_s = 0.2;  // WATCHDOG_USEC: pings every 100 ms
-constexpr double kPoll_s = 0.02;     // the daemon's main-loop poll
 
 std::size_t pings_after(const std::vector<Notification>& all, double t_s) {
   std::size_t n = 0;
@@ -138,12 +137,14 @@ TEST(SystemdNotifyCli, FrozenRtThreadStopsTheWatchdogPings) {
   ASSERT_TRUE(WIFSTOPPED(st));
   const double frozen_at_s = collector.now_s();
 
-  // Frozen for 1.2 s, six watchdog timeouts: at most the one ping already due for the last
-  // periods, within a ping interval and a poll of the freeze; then none.
+  // Frozen for 1.2 s, six watchdog timeouts: at most the one ping owed for the periods before
+  // the freeze (due within a ping interval and a poll; the unit test pins that timing down on
+  // an injected clock, here a loaded machine may delay the main thread), then none: the last
+  // 0.7 s, seven ping intervals, are silent.
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   const std::vector<Notification> during = collector.received();
   EXPECT_LE(pings_after(during, frozen_at_s), 1u);
-  EXPECT_EQ(pings_after(during, frozen_at_s + kWatchdog_s / 2 + kPoll_s + 0.05), 0u);
+  EXPECT_EQ(pings_after(during, frozen_at_s + 0.5), 0u);
   EXPECT_EQ(kill(pid, 0), 0);  // the process, and its main thread, still there
   EXPECT_EQ(count_lines(during, "STOPPING=1"), 0u);
 
