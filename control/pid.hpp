@@ -74,6 +74,16 @@ struct PaperADiscretePid {
 /// finite and positive where it must be.
 [[nodiscard]] PidGains from_discrete_paper_a(const PaperADiscretePid& paper);
 
+/// The coefficients of Pid's difference equation (see the class comment), for analysis that
+/// needs the law as a state-space model rather than a frequency response.
+struct PidDifferenceEquation {
+  double kp = 0.0;
+  double ki0 = 0.0;
+  double ki1 = 0.0;
+  double ad = 0.0;
+  double bd = 0.0;
+};
+
 /// One axis of PID control, stepped once per sampling period ts_s.
 ///
 /// Difference equation (d = e, or -x for DerivativeSource::kMeasurement):
@@ -150,6 +160,10 @@ class Pid {
   /// response at another Ts would describe a law this object does not run. Infinite at
   /// omega = 0 with integral action.
   [[nodiscard]] std::complex<double> frequency_response(double omega_rad_s) const;
+  /// The implemented difference equation's coefficients (unsaturated law).
+  [[nodiscard]] PidDifferenceEquation difference_equation() const noexcept {
+    return {gains_.kp_A_per_m, ki0_, ki1_, ad_, bd_};
+  }
 
  private:
   void compute_coefficients() noexcept;

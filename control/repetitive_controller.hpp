@@ -138,6 +138,9 @@ class RepetitiveController {
   [[nodiscard]] const RepetitiveControllerParams& params() const noexcept { return params_; }
   [[nodiscard]] double output_A() const noexcept { return output_A_; }
   [[nodiscard]] const Memory& memory() const noexcept { return memory_; }
+  /// Analysis: the input filter G1' and the output cascade G2^n2 Q^nq as implemented.
+  [[nodiscard]] const Biquad& input_stage() const noexcept { return input_; }
+  [[nodiscard]] const SosFilter<2>& output_stage() const noexcept { return output_; }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   /// Resets caused by speed jumps and by the speed falling below min_speed_hz.
   [[nodiscard]] std::uint64_t speed_resets() const noexcept { return speed_resets_; }

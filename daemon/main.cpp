@@ -9,6 +9,7 @@
 
 #include "daemon/daemon_config.hpp"
 #include "daemon/daemon_run.hpp"
+#include "daemon/harmonic_analysis.hpp"
 #include "daemon/json_reader.hpp"
 #include "daemon/loop_design.hpp"
 #include "daemon/plant_params.hpp"
@@ -49,6 +50,45 @@ int analyze(const std::string& scenario_path, double speed_hz) {
   return 0;
 }
 
+struct HarmonicOptions {
+  bool margins = false;
+  std::string schedule_path;
+  double from_hz = 10.0;
+  double to_hz = 300.0;
+  double step_hz = 5.0;
+  ambd::control::ThetaScanOptions scan;
+};
+
+// Paper A's conditions at the speed(s) and, with a schedule path, the eigenvalue theta table.
+int analyze_harmonic(const std::string& scenario_path, double speed_hz, const HarmonicOptions& o,
+                     const std::string& command) {
+  const ambd::sim::Scenario scenario = ambd::sim::load_scenario(scenario_path);
+  const ambd::daemon::HarmonicModel model = ambd::daemon::harmonic_model(scenario);
+  if (o.margins) {
+    std::vector<double> speeds;
+    if (speed_hz > 0.0) {
+      speeds.push_back(speed_hz);
+    } else {
+      speeds = {50.0, 100.0, 140.0, 200.0, 250.0, 300.0};
+    }
+    std::cout << ambd::daemon::harmonic_margins_text(model, speeds, o.scan.model);
+  }
+  if (!o.schedule_path.empty()) {
+    const auto table = ambd::control::theta_schedule(model.plant, model.design, o.from_hz, o.to_hz,
+                                                     o.step_hz, o.scan);
+    std::cout << ambd::daemon::theta_table_text(table);
+    const nlohmann::json j = ambd::daemon::theta_schedule_json(model, table, command);
+    std::ofstream out(o.schedule_path);
+    if (!out) {
+      std::cerr << "ambd: cannot write " << o.schedule_path << "\n";
+      return kExitBadInput;
+    }
+    out << j.dump(2) << "\n";
+    std::cout << "theta schedule written to " << o.schedule_path << "\n";
+  }
+  return 0;
+}
+
 int check_config(const std::string& path) {
   const std::string resolved = ambd::daemon::resolve_repo_path(path);
   const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(resolved);
@@ -78,6 +118,24 @@ int main(int argc, char** argv) {
       "analyze", "Print the loop figures (crossover, margins, peak sensitivity) of a scenario");
   analyze_cmd->add_option("scenario", scenario_path, "scenario file")->required();
   analyze_cmd->add_option("--speed-hz", analyze_speed_hz, "rotor speed of the linearisation");
+  HarmonicOptions harmonic;
+  analyze_cmd->add_flag("--harmonic", harmonic.margins,
+                        "compound controller: paper A's conditions (31), (32), (36), (41) and the "
+                        "eigenvalues (at --speed-hz, or at 50/100/140/200/250/300 Hz)");
+  analyze_cmd->add_option("--theta-schedule", harmonic.schedule_path,
+                          "compound controller: write the eigenvalue theta schedule (JSON) here");
+  analyze_cmd->add_option("--from-hz", harmonic.from_hz, "schedule: first speed")
+      ->check(CLI::PositiveNumber);
+  analyze_cmd->add_option("--to-hz", harmonic.to_hz, "schedule: last speed")
+      ->check(CLI::PositiveNumber);
+  analyze_cmd->add_option("--step-hz", harmonic.step_hz, "schedule: speed step")
+      ->check(CLI::PositiveNumber);
+  analyze_cmd->add_option("--grid-deg", harmonic.scan.grid_deg, "schedule: coarse theta grid")
+      ->check(CLI::Range(0.5, 90.0));
+  analyze_cmd
+      ->add_option("--max-harmonics", harmonic.scan.model.max_harmonics,
+                   "RC memory model: harmonics kept at low speed")
+      ->check(CLI::Range(1, 400));
 
   ambd::daemon::RunOptions run_options;
   double run_duration_s = 0.0;
@@ -105,6 +163,11 @@ int main(int argc, char** argv) {
 
   try {
     if (*sim) return simulate(scenario_path, out_path, quiet);
+    if (*analyze_cmd && (harmonic.margins || !harmonic.schedule_path.empty())) {
+      std::string command = "ambd";
+      for (int a = 1; a < argc; ++a) command += std::string(" ") + argv[a];
+      return analyze_harmonic(scenario_path, analyze_speed_hz, harmonic, command);
+    }
     if (*analyze_cmd) return analyze(scenario_path, analyze_speed_hz);
     if (*check_cmd) return check_config(check_path);
     if (*run_cmd) {

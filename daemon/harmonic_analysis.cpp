@@ -1,0 +1,179 @@
+#include "daemon/harmonic_analysis.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+#include "control/compound_controller.hpp"
+#include "daemon/json_reader.hpp"
+#include "daemon/plant_factory.hpp"
+
+namespace ambd::daemon {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+std::string format(const char* fmt, auto... args) {
+  char line[512];
+  std::snprintf(line, sizeof line, fmt, args...);
+  return line;
+}
+
+std::string rc_line(const char* what, const control::RcCondition& c, double gain) {
+  return format(
+      "  %-34s gamma %6.1f .. %6.1f deg  (31) %-4s margin %6.1f deg at %7.0f rad/s\n"
+      "  %-34s max|X| %7.2f  min|cos| %.3f  bound (32) %.5f  pointwise %.5f  small-gain %.5f "
+      "A/A (K_rc %.5f = %.0f %% of the small-gain bound)\n",
+      what, c.gamma_min_deg, c.gamma_max_deg, c.phase_ok ? "ok" : "FAIL", c.phase_margin_deg,
+      c.worst_phase_rad_s, "", c.max_x, c.min_abs_cos, c.bound_paper, c.bound_pointwise,
+      c.bound_small_gain, gain, 100.0 * gain / c.bound_small_gain);
+}
+
+nlohmann::json pair_deg(double a, double b) {
+  auto r = [](double v) { return std::round(v * 100.0) / 100.0; };
+  return nlohmann::json::array({r(a), r(b)});
+}
+
+}  // namespace
+
+HarmonicModel harmonic_model(const sim::Scenario& s) {
+  const plant::Linearisable* lin = linearisable(*s.plant);
+  if (lin == nullptr) throw config::ConfigError(s.path + ": this plant has no linearisation");
+  const auto* cc = dynamic_cast<const control::CompoundController*>(s.controller.get());
+  if (cc == nullptr) {
+    throw config::ConfigError(s.path + ": the harmonic analysis needs a compound controller");
+  }
+  HarmonicModel m;
+  m.scenario = s.name;
+  try {
+    const plant::LinearModel model = lin->linearised(0.0);
+    control::require_isotropic_plane(model, 0, s.control_period_s());
+    m.plant = control::sample_axis_plant(model, 0, s.control_period_s());
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(s.path + ": " + e.what());
+  }
+  m.design = control::harmonic_design(*cc, s.computation_delay_samples);
+  return m;
+}
+
+std::string harmonic_margins_text(const HarmonicModel& m, const std::vector<double>& speeds,
+                                  const control::HarmonicModelOptions& options) {
+  using namespace control;
+  const HarmonicDesign& d = m.design;
+  std::string out = format(
+      "paper A stability conditions of %s (K_rc %.5f A/A, N1 %.2f, a_f %.4f, 1x tooth %.4f, "
+      "eps %.1f rad/s, theta %.1f deg)\n",
+      m.scenario.c_str(), d.rc_params.gain_A_per_A, d.rc_params.lead_samples,
+      d.rc_params.forgetting, d.rc_tooth_1x, d.eps_rad_s, d.theta_rad * kDeg);
+  if (d.rc) {
+    RcConditionOptions paper;
+    paper.reading = LoopReading::kContinuous;
+    paper.with_q = false;
+    out += "repetitive loop (31)/(32):\n";
+    out += rc_line("continuous, no Q, w <= 1e4 (paper)", evaluate_rc_condition(m.plant, d, paper),
+                   d.rc_params.gain_A_per_A);
+    for (double f : speeds) {
+      RcConditionOptions sampled;
+      sampled.speed_hz = f;
+      const std::string what = format("sampled, Q, to Nyquist, %.0f Hz", f);
+      out += rc_line(what.c_str(), evaluate_rc_condition(m.plant, d, sampled),
+                     d.rc_params.gain_A_per_A);
+    }
+    RcConditionOptions lead;
+    lead.speed_hz = speeds.empty() ? 200.0 : speeds.front();
+    out += "  N1 satisfying (31), sampled:";
+    for (const LeadInterval& i : rc_lead_range(m.plant, d, lead, 0.0, 10.0, 0.05)) {
+      out += format(" [%.2f, %.2f]", i.from_samples, i.to_samples);
+    }
+    paper.speed_hz = 0.0;
+    out += "; continuous (paper):";
+    for (const LeadInterval& i : rc_lead_range(m.plant, d, paper, 0.0, 10.0, 0.05)) {
+      out += format(" [%.2f, %.2f]", i.from_samples, i.to_samples);
+    }
+    out += "\n";
+  }
+  out +=
+      "speed [Hz]  N/rev  arg S1 [deg]  (36) margin [deg]  printed (36) [deg]  arg S2 [deg]  (41) "
+      "margin [deg]  max|lambda| at theta\n";
+  for (double f : speeds) {
+    const PlaneClosedLoop loop(m.plant, d, f, options);
+    const NotchCondition n = notch_condition(loop, d.theta_rad);
+    const StiffnessCondition s = stiffness_condition(loop);
+    out += format("%10.1f %6.1f %13.1f %18.1f %19.1f %13.1f %14.1f%s %17.9f\n", f,
+                  loop.samples_per_revolution(), n.arg_s1_deg, n.margin_deg,
+                  n.paper_printed_margin_deg, s.arg_s2_deg, s.margin_deg, s.applicable ? "" : "*",
+                  loop.spectral_radius(d.theta_rad));
+  }
+  out += "(* (41) is the resonant G_cm's condition; this design's G_cm is direct)\n";
+  return out;
+}
+
+std::string theta_table_text(const std::vector<control::ThetaStability>& table) {
+  std::string out =
+      "speed [Hz]  N/rev  RC harmonics  stable theta (eigenvalues) [deg]           (36) "
+      "first-order [deg]  theta [deg]  margin [deg]  max|lambda|\n";
+  for (const auto& t : table) {
+    std::string iv;
+    for (const auto& i : t.stable) {
+      iv += format("[%.1f, %.1f] ", i.from_deg, control::wrap_deg(i.to_deg));
+    }
+    if (iv.empty()) iv = "none";
+    out += format("%10.1f %6.1f %9d%s  %-44s [%.1f, %.1f] %14.1f %12.1f %14.9f\n", t.speed_hz,
+                  t.samples_per_revolution, t.rc_harmonics, t.rc_complete ? " " : "*", iv.c_str(),
+                  t.first_order.from_deg, control::wrap_deg(t.first_order.to_deg), t.theta_deg,
+                  t.margin_deg, t.spectral_radius);
+  }
+  out += "(* the RC memory model truncated to its lowest harmonics at this speed)\n";
+  return out;
+}
+
+nlohmann::json theta_schedule_json(const HarmonicModel& m,
+                                   const std::vector<control::ThetaStability>& table,
+                                   const std::string& command) {
+  nlohmann::json points = nlohmann::json::array();
+  bool ended = false;
+  for (const auto& t : table) {
+    if (!t.found) {
+      if (!points.empty()) ended = true;
+      continue;
+    }
+    if (ended) {
+      throw config::ConfigError(
+          format("%s: no stable theta between two stable speeds (below "
+                 "%.1f Hz): a schedule cannot express the gap",
+                 m.scenario.c_str(), t.speed_hz));
+    }
+    const auto widest = std::max_element(
+        t.stable.begin(), t.stable.end(),
+        [](const auto& a, const auto& b) { return a.width_deg() < b.width_deg(); });
+    // The interval around the (unwrapped) theta.
+    const double shift = t.theta_deg - widest->centre_deg();
+    const double turns = std::round(shift / 360.0) * 360.0;
+    nlohmann::json p;
+    p["speed_hz"] = t.speed_hz;
+    p["theta_deg"] = std::round(t.theta_deg * 100.0) / 100.0;
+    p["margin_deg"] = std::round(t.margin_deg * 100.0) / 100.0;
+    p["stable_deg"] = pair_deg(widest->from_deg + turns, widest->to_deg + turns);
+    const double fo_turns = std::round((t.theta_deg - t.first_order.centre_deg()) / 360.0) * 360.0;
+    p["first_order_deg"] =
+        pair_deg(t.first_order.from_deg + fo_turns, t.first_order.to_deg + fo_turns);
+    points.push_back(p);
+  }
+  if (points.size() < 2) {
+    throw config::ConfigError(m.scenario + ": fewer than two speeds with a stable theta");
+  }
+  nlohmann::json j;
+  j["description"] =
+      "Notch phase schedule for " + m.scenario +
+      "'s compound controller (PID + RC + notch + G_cm as configured), adaptive_notch.hpp "
+      "convention: at each speed the interval of theta where every eigenvalue of the sampled "
+      "closed loop of one bearing plane is inside the unit circle (stable_deg, the widest one), "
+      "theta its centre, margin_deg its half width, first_order_deg condition (36)'s interval "
+      "|arg S1 + theta| < 90 deg beside it (docs/stability.md).";
+  j["source"] = "generated by `" + command + "` (control/harmonic_stability.hpp)";
+  j["points"] = points;
+  return j;
+}
+
+}  // namespace ambd::daemon
