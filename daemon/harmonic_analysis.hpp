@@ -44,4 +44,7 @@ struct HarmonicModel {
                                                  const std::vector<control::ThetaStability>& table,
                                                  const std::string& command);
 
+/// The schedule as the file is written: description and source, then one point per line.
+[[nodiscard]] std::string theta_schedule_file_text(const nlohmann::json& schedule);
+
 }  // namespace ambd::daemon

@@ -83,7 +83,7 @@ int analyze_harmonic(const std::string& scenario_path, double speed_hz, const Ha
       std::cerr << "ambd: cannot write " << o.schedule_path << "\n";
       return kExitBadInput;
     }
-    out << j.dump(2) << "\n";
+    out << ambd::daemon::theta_schedule_file_text(j);
     std::cout << "theta schedule written to " << o.schedule_path << "\n";
   }
   return 0;

@@ -1,5 +1,6 @@
 #include "daemon/supervisor_config.hpp"
 
+#include <cmath>
 #include <numbers>
 
 #include "daemon/plant_params.hpp"
@@ -90,6 +91,27 @@ void optional_section(ObjectReader& parent, std::string_view key, SupervisorConf
   }
 }
 
+// The analysis a generated schedule records per point (ambd analyze --theta-schedule,
+// docs/stability.md): read strictly and checked, not used at run time. theta_deg must lie in
+// its stable interval; an interval is [from, to] with from < to, at most a turn wide.
+void read_schedule_analysis(ObjectReader& p, double theta_deg) {
+  auto interval = [&](const char* key, bool contains_theta) {
+    if (!p.has(key)) return;
+    const ArrayReader a = p.array(key);
+    if (a.size() != 2) a.fail_here("needs [from_deg, to_deg]");
+    const double from = a.number(0, Range{-720.0, 720.0});
+    const double to = a.number(1, Range{-720.0, 720.0});
+    if (!(from < to && to - from <= 360.0))
+      a.fail_here("needs from_deg < to_deg, at most 360 apart");
+    if (contains_theta && std::isfinite(theta_deg) && !(theta_deg >= from && theta_deg <= to)) {
+      a.fail_here("theta_deg lies outside its stable interval");
+    }
+  };
+  interval("stable_deg", true);
+  interval("first_order_deg", false);
+  if (p.has("margin_deg")) (void)p.number("margin_deg", Range{0.0, 180.0});
+}
+
 }  // namespace
 
 std::vector<supervisor::SchedulePoint> read_theta_schedule(const ArrayReader& points) {
@@ -103,6 +125,7 @@ std::vector<supervisor::SchedulePoint> read_theta_schedule(const ArrayReader& po
     s.theta_rad =
         deg ? p.number("theta_deg", Range{-720.0, 720.0}) * std::numbers::pi / 180.0
             : p.number("theta_rad", Range{-4.0 * std::numbers::pi, 4.0 * std::numbers::pi});
+    read_schedule_analysis(p, deg ? s.theta_rad * 180.0 / std::numbers::pi : NAN);
     p.finish();
     out.push_back(s);
   }
