@@ -301,6 +301,20 @@ ThetaStability theta_stability(const SampledAxisPlant& plant, const HarmonicDesi
   return t;
 }
 
+double rc_gain_limit(const PlaneClosedLoop& loop, double theta_rad, double upper) {
+  const double eps = loop.design().eps_rad_s;
+  auto stable = [&](double k) { return loop.spectral_radius(theta_rad, eps, k) < kStableBelow; };
+  double lo = 1e-3 * upper;
+  if (!stable(lo)) return 0.0;
+  if (stable(upper)) return upper;
+  double hi = upper;
+  while (hi - lo > 1e-3 * hi) {
+    const double mid = 0.5 * (lo + hi);
+    (stable(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 std::vector<ThetaStability> theta_schedule(const SampledAxisPlant& plant,
                                            const HarmonicDesign& design, double from_hz,
                                            double to_hz, double step_hz,

@@ -156,6 +156,11 @@ struct ThetaStability {
                                                          double step_hz,
                                                          const ThetaScanOptions& options = {});
 
+/// The K_rc at which the loop (notch at theta, the design's eps) loses stability: bisection to
+/// 0.1 % between a stable gain (0.001 upper) and upper; upper itself if that is still stable,
+/// 0 if 0.001 upper is not. Assumes one crossing in between (checked at the ends only).
+[[nodiscard]] double rc_gain_limit(const PlaneClosedLoop& loop, double theta_rad, double upper);
+
 /// Wraps degrees to (-180, 180].
 [[nodiscard]] double wrap_deg(double deg) noexcept;
 

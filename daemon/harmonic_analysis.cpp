@@ -95,15 +95,16 @@ std::string harmonic_margins_text(const HarmonicModel& m, const std::vector<doub
   }
   out +=
       "speed [Hz]  N/rev  arg S1 [deg]  (36) margin [deg]  printed (36) [deg]  arg S2 [deg]  (41) "
-      "margin [deg]  max|lambda| at theta\n";
+      "margin [deg]  max|lambda| at theta  K_rc limit (eigenvalues) [A/A]\n";
   for (double f : speeds) {
     const PlaneClosedLoop loop(m.plant, d, f, options);
     const NotchCondition n = notch_condition(loop, d.theta_rad);
     const StiffnessCondition s = stiffness_condition(loop);
-    out += format("%10.1f %6.1f %13.1f %18.1f %19.1f %13.1f %14.1f%s %17.9f\n", f,
+    const double limit = d.rc ? rc_gain_limit(loop, d.theta_rad, 0.1) : 0.0;
+    out += format("%10.1f %6.1f %13.1f %18.1f %19.1f %13.1f %14.1f%s %17.9f %13.5f\n", f,
                   loop.samples_per_revolution(), n.arg_s1_deg, n.margin_deg,
                   n.paper_printed_margin_deg, s.arg_s2_deg, s.margin_deg, s.applicable ? "" : "*",
-                  loop.spectral_radius(d.theta_rad));
+                  loop.spectral_radius(d.theta_rad), limit);
   }
   out += "(* (41) is the resonant G_cm's condition; this design's G_cm is direct)\n";
   return out;

@@ -248,3 +248,30 @@ TEST(HarmonicStability, ScheduleIsUnwrappedAlongTheSpeeds) {
 
 }  // namespace
 }  // namespace ambd::control
+
+namespace ambd::control {
+namespace {
+
+TEST(HarmonicStability, EigenvalueGainLimitOfTheFullSchemeSitsAtTheSmallGainBound) {
+  // The full scheme loses stability close to (32)'s sampled small-gain bound at 200 Hz (the RC
+  // mode near 1.1 kHz), lower at 50 Hz where the RC's 1x tooth and the notch interact.
+  RcConditionOptions o;
+  o.speed_hz = 200.0;
+  o.points = 6000;
+  for (const daemon::HarmonicModel* m : {&paper(), &shipped()}) {
+    const double bound = evaluate_rc_condition(m->plant, m->design, o).bound_small_gain;
+    const PlaneClosedLoop at200(m->plant, m->design, 200.0);
+    const double limit200 = rc_gain_limit(at200, m->design.theta_rad, 0.1);
+    EXPECT_GT(limit200, 0.9 * bound);
+    EXPECT_LT(limit200, 1.1 * bound);
+    EXPECT_GT(at200.spectral_radius(m->design.theta_rad, m->design.eps_rad_s, 1.05 * limit200),
+              1.0);
+    const PlaneClosedLoop at50(m->plant, m->design, 50.0);
+    EXPECT_LT(rc_gain_limit(at50, m->design.theta_rad, 0.1), 0.9 * limit200);
+    // The shipped gain is inside at both speeds.
+    EXPECT_LT(m->design.rc_params.gain_A_per_A, rc_gain_limit(at50, m->design.theta_rad, 0.1));
+  }
+}
+
+}  // namespace
+}  // namespace ambd::control
