@@ -86,4 +86,44 @@ TEST(ThetaScheduleCli, HarmonicMarginsAndRefusals) {
   EXPECT_NE(pid.output.find("compound controller"), std::string::npos) << pid.output;
 }
 
+// The nonlinear simulator agrees with the eigenvalue edges: at 200 Hz the shipped controller
+// converges with theta 10 deg inside either edge of the committed stable interval and falls back
+// to PID (notch divergence) 10 deg outside it.
+TEST(ThetaScheduleCli, SimulatorAgreesWithTheEigenvalueEdgesAt200Hz) {
+  const nlohmann::json committed = ambd::test::read_json_file(
+      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_compound.json"));
+  const nlohmann::json* p = point_at(committed, 200.0);
+  ASSERT_NE(p, nullptr);
+  const double from = p->at("stable_deg")[0].get<double>();
+  const double to = p->at("stable_deg")[1].get<double>();
+  nlohmann::json controller =
+      ambd::test::read_json_file(ambd::test::repo_path("config/controllers/compound_paper_a.json"));
+  nlohmann::json scenario = ambd::test::read_json_file(
+      ambd::test::repo_path("config/scenarios/paper_a_compound_200hz.json"));
+  const struct {
+    double theta_deg;
+    bool stable;
+  } cases[] = {{from + 10.0, true}, {to - 10.0, true}, {from - 10.0, false}, {to + 10.0, false}};
+  int n = 0;
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.theta_deg);
+    const std::string tag = "edge" + std::to_string(n++);
+    const auto ctrl = ambd::test::scratch_path("ambd_theta_schedule_cli_test", tag + "_c.json");
+    const auto scen = ambd::test::scratch_path("ambd_theta_schedule_cli_test", tag + "_s.json");
+    const auto rep = ambd::test::scratch_path("ambd_theta_schedule_cli_test", tag + "_r.json");
+    controller["notch"]["theta_deg"] = c.theta_deg;
+    ambd::test::write_json_file(ctrl, controller);
+    scenario["controller"] = ctrl.string();
+    ambd::test::write_json_file(scen, scenario);
+    const CliRun r = run_ambd("simulate " + scen.string() + " --quiet --out " + rep.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    bool fell_back = false;
+    const nlohmann::json report = ambd::test::read_json_file(rep);
+    for (const auto& e : report.at("events")) {
+      if (e.value("type", "") == "fallback_to_pid") fell_back = true;
+    }
+    EXPECT_EQ(fell_back, !c.stable);
+  }
+}
+
 }  // namespace
