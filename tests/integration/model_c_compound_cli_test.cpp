@@ -1,0 +1,111 @@
+// Model C (4-DOF rigid rotor) under the compound controller through the real `ambd simulate`:
+// the 200 Hz scenario must stay compensating with either plant integration, and with a couple
+// unbalance that excites the conical mode on purpose.
+//
+// Why both: config/plants/paper_a_rotor.json is mirror-symmetric (equal bearings, static
+// unbalance only, the same runout on both planes), so the conical (antiphase) 1x loop is
+// excited only by rounding. RK4 keeps the tilt exactly zero; the exact plant step's matrix
+// exponential does not, and a controller whose conical loop is unstable (theta -90 deg and
+// K_rc 0.0101 A/A grew it at about 40 1/s) diverged with one and converged with the other.
+// The couple unbalance makes the result independent of rounding.
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_run.hpp"
+#include "harmonic_report.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using ambd::test::level;
+
+fs::path temp_path(const std::string& name) {
+  return ambd::test::scratch_path("ambd_model_c_compound_cli_test", name);
+}
+
+/// The shipped scenario with its paths made absolute, the plant integration set and, when
+/// couple_eccentricity_m > 0, the plant parameters with that couple unbalance.
+nlohmann::json scenario(const std::string& integration, double couple_eccentricity_m,
+                        const std::string& tag) {
+  nlohmann::json s = ambd::test::read_json_file(
+      ambd::test::repo_path("config/scenarios/model_c_compound_200hz.json"));
+  s["name"] = tag;
+  s["controller"] = ambd::test::repo_path(s.at("controller").get<std::string>());
+  std::string params = ambd::test::repo_path(s.at("plant").at("params").get<std::string>());
+  if (couple_eccentricity_m > 0.0) {
+    nlohmann::json p = ambd::test::read_json_file(params);
+    p["params"]["couple_eccentricity"]["value"] = couple_eccentricity_m;
+    p["params"]["couple_phase"]["value"] = 40.0;
+    const fs::path pp = temp_path(tag + "_plant.json");
+    ambd::test::write_json_file(pp, p);
+    params = pp.string();
+  }
+  s["plant"]["params"] = params;
+  s["plant"]["integration"] = integration;
+  return s;
+}
+
+nlohmann::json simulate(const nlohmann::json& s) {
+  const std::string tag = s.at("name").get<std::string>();
+  const fs::path sp = temp_path(tag + "_scenario.json");
+  const fs::path out = temp_path(tag + "_report.json");
+  ambd::test::write_json_file(sp, s);
+  const ambd::test::CliRun r =
+      ambd::test::run_ambd("simulate " + sp.string() + " --quiet --out " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return ambd::test::read_json_file(out);
+}
+
+/// Compensating to the end: no fallback, and every bearing axis's force harmonics far below
+/// the PID's (1x: the PID's 32 dB re 1 N to about -50 dB).
+void expect_converged(const nlohmann::json& rep) {
+  ASSERT_TRUE(rep.at("ok").get<bool>());
+  EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
+  for (const auto& e : rep.at("events")) {
+    EXPECT_NE(e.at("type").get<std::string>(), "fallback_to_pid") << e.dump();
+  }
+  for (const char* axis : {"f_xA", "f_yA", "f_xB", "f_yB"}) {
+    SCOPED_TRACE(axis);
+    EXPECT_LT(level(rep, "final", axis, "1"), level(rep, "pid", axis, "1") - 60.0);
+    EXPECT_LT(level(rep, "final", axis, "3"), level(rep, "pid", axis, "3") - 40.0);
+    EXPECT_LT(level(rep, "final", axis, "5"), level(rep, "pid", axis, "5") - 40.0);
+    // Still converged in the last 50 ms (a slowly growing mode shows here first).
+    EXPECT_LT(level(rep, "conv_039", axis, "1"), level(rep, "pid", axis, "1") - 60.0);
+  }
+}
+
+TEST(ModelCCompoundCli, ExactAndRk4PlantsBothStayCompensatingAndAgree) {
+  const nlohmann::json exact = simulate(scenario("exact", 0.0, "mc_exact"));
+  const nlohmann::json rk4 = simulate(scenario("rk4", 0.0, "mc_rk4"));
+  {
+    SCOPED_TRACE("exact");
+    expect_converged(exact);
+  }
+  {
+    SCOPED_TRACE("rk4");
+    expect_converged(rk4);
+  }
+  // The two integrations of the same linear plant off the rings: the same closed loop.
+  for (const auto& [name, w] : exact.at("windows").items()) {
+    for (const char* o : ambd::test::kForceOrders) {
+      EXPECT_NEAR(level(exact, name, "f_xA", o), level(rk4, name, "f_xA", o), 0.5)
+          << name << " " << o << "x";
+    }
+  }
+}
+
+TEST(ModelCCompoundCli, ConicalModeExcitedByACoupleUnbalanceConverges) {
+  // 0.1 um of couple unbalance (a tenth of the static one) at 40 deg: the conical 1x loop
+  // carries a real disturbance instead of rounding.
+  const nlohmann::json rep = simulate(scenario("exact", 1e-7, "mc_couple"));
+  expect_converged(rep);
+  // It did tilt the rotor: planes A and B differ under PID.
+  EXPECT_GT(std::abs(level(rep, "pid", "f_xA", "1") - level(rep, "pid", "f_xB", "1")), 0.1);
+}
+
+}  // namespace
