@@ -243,6 +243,36 @@ TEST(ExactStep, ModelCThroughASpeedRampAgreesWithFineRk4) {
   EXPECT_EQ(exact.touchdowns(), 0);
 }
 
+// Paper A's rig as shipped is mirror-symmetric, so its conical (tilting) mode is excited only
+// by rounding; a couple unbalance drives it. At 200 Hz under the PID, over a second (the
+// conical mode's gyroscopic terms at J_z W / J_r = 1650 rad/s accumulate), the exact step must
+// follow fine RK4 on the tilt as on the translation.
+TEST(ExactStep, ModelCConicalModeAt200HzAgreesWithFineRk4OverASecond) {
+  RigidRotorParams params;  // paper A's rig: equal bearings
+  params.unbalance_eccentricity_m = 1.33e-6;
+  params.couple_eccentricity_m = 0.1e-6;
+  params.couple_phase_rad = 0.7;
+  params.runout = {{1, 0.2e-6, 0.0}, {3, 0.157e-6, 0.0}, {5, 0.09e-6, 0.0}};
+  RigidRotorPlant reference(reference_of(params), 3);
+  RigidRotorPlant exact(params, 3);
+  // Level and centred, with a tilt rate that starts the conical whirl.
+  for (RigidRotorPlant* p : {&reference, &exact}) {
+    p->place_rotor(Eigen::Vector4d::Zero(), Eigen::Vector4d(0.0, 0.0, 2e-4, 0.0));
+  }
+  const double bias = 0.5 * params.mass_kg * params.gravity_m_s2 / params.bearings[0].k_i_N_A;
+  const Compared c = run_compared<RigidRotorPlant>({&reference, &exact}, 1.0, bias, constant_200hz);
+  const double tilt_diff = (exact.state().segment<2>(2) - reference.state().segment<2>(2)).norm();
+  const double tilt = reference.state().segment<2>(2).norm();
+  std::printf(
+      "[exact step] model C, 200 Hz, 1 s, couple unbalance: exact %.2e m off RK4x64 "
+      "(excursion %.2e m), final tilt %.2e rad, off by %.2e rad\n",
+      c.max_diff_m[1], c.max_excursion_m, tilt, tilt_diff);
+  EXPECT_LT(c.max_diff_m[1], 1e-12);
+  EXPECT_GT(tilt, 1e-7);  // the conical mode carries the couple unbalance's response
+  EXPECT_LT(tilt_diff, 1e-9 * tilt);
+  EXPECT_EQ(exact.touchdowns(), 0);
+}
+
 TEST(ExactStep, ContactsAreCountedAsWithRk4Alone) {
   // Currents that lift the rotor off the ring into the top of it and drop it back: every
   // landing and lift-off goes through the switching between the two paths.
