@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Sets everything up on a fresh Debian 12 machine, builds, and runs ambd on the built-in plant:
-# today a simulation of the default scenario, with its summary printed.
+# Sets everything up on a fresh Debian 12 machine, builds, and runs the daemon on the built-in
+# plant: paper A's bearing plane under the compound controller, levitated, spun up to 60 Hz and
+# compensating (config/scripts/compound_run_in.json), until Ctrl-C lands it (or pass
+# --duration-s N). Any further arguments go to `ambd run`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup-deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target ambd
-exec build/release/ambd simulate config/scenarios/levitation_pid.json --out build/levitation_pid.report.json "$@"
+exec build/release/ambd run --config config/ambd_compound.json \
+  --script config/scripts/compound_run_in.json "$@"
