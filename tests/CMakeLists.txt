@@ -26,3 +26,6 @@ endif()
 add_test(NAME systemd_unit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd/check_unit.sh $<TARGET_FILE:ambd>
                  ${PROJECT_SOURCE_DIR}/config)
+
+add_test(NAME no_merge_markers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_merge_markers.sh ${PROJECT_SOURCE_DIR})
