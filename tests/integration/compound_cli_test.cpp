@@ -62,7 +62,7 @@ TEST(CompoundCli, PaperA200HzForceHarmonicsFortyDbBelowPidWithinHalfASecond) {
     const auto s = series(rep, "f_x", o);
     ASSERT_GT(s.size(), 10u);
     // Within 3 dB of the final level (the series' last window), from 0.5 s after switching on.
-    EXPECT_LE(held_after(s, s.back().second + 3.0) - t_on, 0.5 + 1e-9);
+    EXPECT_LE(held_after(s, ambd::test::settle_bound_db(s)) - t_on, 0.5 + 1e-9);
     EXPECT_LE(held_after(s, pid - 40.0) - t_on, 0.5 + 1e-9);
   }
   // The y axis as well: the compensation acts on the whole bearing plane.

@@ -1,7 +1,11 @@
 // Paper A's compound controller on a 50 -> 300 Hz ramp at 20 Hz/s under the supervisor: with
 // theta scheduled by the measured speed it compensates all the way up; with theta fixed at
 // paper A's -170 deg (+10 deg here) its notch diverges and the supervisor falls back to PID.
-// The force harmonics along the ramp come from the window series ramp_000 .. ramp_024.
+// The force harmonics along the ramp come from the window series ramp_000 .. ramp_124 (0.1 s,
+// 2 Hz of speed each: a longer window's DFT at the mean speed smears the PID-only reference's
+// 3x and 5x chirps and under-reads them by up to 8 dB at 0.5 s). Sensor noise is off in the
+// three scenarios: in 0.1 s windows it alone reads about -10 dB re 1 N at 3x and 5x.
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -21,8 +25,8 @@ json simulate(const std::string& name) {
   return read_json_file(out);
 }
 
-double f1x(const json& r, const std::string& window) {
-  return r["windows"][window]["harmonics_db"]["f_x"]["1"].get<double>();
+double force_db(const json& r, const std::string& window, const char* order) {
+  return r["windows"][window]["harmonics_db"]["f_x"][order].get<double>();
 }
 
 TEST(CompoundRamp, ScheduledThetaCompensatesAlongTheRampFixedThetaFallsBack) {
@@ -38,15 +42,18 @@ TEST(CompoundRamp, ScheduledThetaCompensatesAlongTheRampFixedThetaFallsBack) {
     EXPECT_EQ((*r)["touchdowns"], 0);
     EXPECT_EQ((*r)["supervised"]["worst_zone"], "A");
   }
-  // Every 10 Hz step of the ramp: the 1x force at least 40 dB below PID only when scheduled
-  // (ambd simulate: 50 to 75 dB), within 1 dB of PID only once fixed theta has fallen back.
-  for (int w = 0; w < 25; ++w) {
+  // Every 2 Hz step of the ramp: each force harmonic at least 30 dB below PID only when
+  // scheduled (issue 3's goal; ambd simulate: 40.3 / 105 / 103 dB at the least, at 51 Hz),
+  // within 1 dB of PID only at 1x once fixed theta has fallen back.
+  for (int w = 0; w < 125; ++w) {
     char name[16];
     std::snprintf(name, sizeof name, "ramp_%03d", w);
-    EXPECT_LT(f1x(scheduled, name), f1x(pid, name) - 40.0) << name;
-    EXPECT_NEAR(f1x(fixed, name), f1x(pid, name), 1.0) << name;
+    for (const char* o : {"1", "3", "5"}) {
+      EXPECT_LT(force_db(scheduled, name, o), force_db(pid, name, o) - 30.0) << name << " " << o;
+    }
+    EXPECT_NEAR(force_db(fixed, name, "1"), force_db(pid, name, "1"), 1.0) << name;
   }
-  EXPECT_NEAR(scheduled["windows"]["ramp_024"]["rotor_hz"].get<double>(), 295.0, 0.5);
+  EXPECT_NEAR(scheduled["windows"]["ramp_124"]["rotor_hz"].get<double>(), 299.0, 0.5);
 }
 
 }  // namespace

@@ -46,4 +46,13 @@ inline double held_after(const std::vector<std::pair<double, double>>& s, double
   return j < s.size() ? s[j].first : 1e9;
 }
 
+/// The level "converged" means being within 3 dB of: the series' last window, or kSettleFloorDb
+/// if that is deeper. A harmonic the calibrated runout table removes exactly (3x and 5x of
+/// model A: their only source is sensor runout) ends near -120 dB re 1 N, where the last dB are
+/// rounding, not convergence; tools/paper_a_table.py uses the same floor (SETTLE_FLOOR_DB).
+inline constexpr double kSettleFloorDb = -100.0;
+inline double settle_bound_db(const std::vector<std::pair<double, double>>& s) {
+  return (s.back().second > kSettleFloorDb ? s.back().second : kSettleFloorDb) + 3.0;
+}
+
 }  // namespace ambd::test

@@ -84,7 +84,7 @@ TEST_P(OffDesignPlant, IdentifiedStiffnessMeetsTheGoal) {
     EXPECT_LT(level(rep, "final", "f_y", o), level(rep, "pid", "f_y", o) - 40.0);
     const auto s = series(rep, "f_x", o);
     ASSERT_GT(s.size(), 10u);
-    EXPECT_LE(held_after(s, s.back().second + 3.0) - t_on, 0.5 + 1e-9);
+    EXPECT_LE(held_after(s, ambd::test::settle_bound_db(s)) - t_on, 0.5 + 1e-9);
     EXPECT_LE(held_after(s, pid - 40.0) - t_on, 0.5 + 1e-9);
   }
 }
