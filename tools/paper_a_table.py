@@ -21,6 +21,7 @@ ORDERS = ("1", "3", "5")
 GOAL_DB = 40.0       # each force harmonic at least this far below PID only
 SETTLE_DB = 3.0      # "converged": the level stays within this of its final level
 DEADLINE_S = 0.5     # ... this long after compensation is switched on
+RAMP_GOAL_DB = 30.0  # on the 50 -> 300 Hz ramp: every window at least this far below PID only
 # The generalized notch filter is a pure integrator at each harmonic: in the noise-free linear
 # model it cancels a harmonic down to the double-precision floor (about -300 dB). Levels below
 # SHOW_FLOOR_DB are shown as such, and a final level below SETTLE_FLOOR_DB counts as that for
@@ -253,7 +254,59 @@ def fallback_note(report):
     for e in report["events"]:
         if e["type"] == "fallback_to_pid":
             return ", fell back to PID at t = %.2f s" % e["t_s"]
-    return ""
+    t = (report.get("supervised") or {}).get("fallback_t_s")
+    return ", fell back to PID at t = %.2f s" % t if t is not None else ""
+
+
+def ramp_reduction(ramp, pid):
+    """Per order, the force below PID only in each window of the two ramps' "ramp_"/"conv_"
+    series (same windows), and the rotor speeds of the windows."""
+    a = series(ramp, "ramp_") or series(ramp)
+    b = series(pid, "ramp_") or series(pid)
+    red = [[wb["harmonics_db"]["f_x"][o] - wa["harmonics_db"]["f_x"][o] for wa, wb in zip(a, b)]
+           for o in ORDERS]
+    return red, [w["rotor_hz"] for w in a]
+
+
+def ramp_table(r, lines):
+    """The 50 -> 300 Hz ramp: compound with scheduled and with fixed theta, and the GNF."""
+    lines.append("## Speed ramp 50 -> 300 Hz at 20 Hz/s")
+    lines.append("")
+    lines.append("Force harmonics below PID only in every 0.1 s window of the ramp (2 Hz of speed"
+                 " each), window by window against the PID-only run of the same sequence. Sensor"
+                 " noise off: in 0.1 s windows the noise alone reads about -10 dB re 1 N at 3x and"
+                 " 5x, near the PID-only levels. Why 0.1 s: the levels are a Hann-windowed DFT at"
+                 " the window's mean speed; in 0.5 s the 5x of a 20 Hz/s ramp sweeps 50 Hz (25"
+                 " bins), and the PID-only reference reads up to 8 dB low. Goal: at least %.0f dB"
+                 " in every window." % RAMP_GOAL_DB)
+    lines.append("")
+    lines.append("| method | scenario (PID-only reference) | windows | speed [Hz] | smallest"
+                 " below PID 1x / 3x / 5x [dB] | at [Hz] | at the end [dB] | goal |")
+    lines.append("|---|---|---|---|---|---|---|---|")
+    rows = [("compound, scheduled theta", "paper_a_compound_ramp_scheduled", "paper_a_pid_ramp"),
+            ("compound, theta fixed at paper A's -170 deg", "paper_a_compound_ramp_fixed_theta",
+             "paper_a_pid_ramp"),
+            ("generalized notch", "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz")]
+    for label, name, ref in rows:
+        red, hz = ramp_reduction(r[name], r[ref])
+        worst = tuple(min(x) for x in red)
+        at = "/".join("%.0f" % hz[x.index(min(x))] for x in red)
+        ok = all(v >= RAMP_GOAL_DB for v in worst)
+        lines.append("| %s%s | `%s` (`%s`) | %d | %.0f-%.0f | %s | %s | %s | %s |" % (
+            label, fallback_note(r[name]), name, ref, len(hz), hz[0], hz[-1], triple(worst), at,
+            triple(tuple(x[-1] for x in red)), "met" if ok else "not met"))
+    lines.append("")
+    lines.append("The compound controller subtracts the calibrated 1x, 3x and 5x runout. With only"
+                 " 1x calibrated (3x and 5x left to the RC) the scheduled ramp held 3x 21.4 dB and"
+                 " 5x 29.0 dB below PID only near 55 Hz: the RC's target there, the PID's response"
+                 " to the runout, moves with speed, and at low speed the RC follows slowly (1/e"
+                 " 0.24 s at 3x of 55 Hz against 0.022 s at 200 Hz, `compound_design_test.cpp`)."
+                 " In model A the runout is the only source of 3x and 5x, and the noise-free slow roll"
+                 " measures it to 0.005 deg, so the table removes them almost exactly; on a rig the"
+                 " RC follows what the calibration misses (and any other 3x or 5x), slowly at low"
+                 " speed. Fixed theta: the notch diverges within 0.1 s of switching on and the"
+                 " supervisor falls back to PID.")
+    lines.append("")
 
 
 def gnf_comparison(r, lines):
@@ -305,7 +358,9 @@ def main():
              "paper_a_gnf_current_200hz", "paper_a_gnf_200hz_noise",
              "paper_a_gnf_200hz_plant_plus20", "paper_a_gnf_200hz_kx_plus20",
              "paper_a_gnf_200hz_kx_plus20_ki_minus20", "model_c_gnf_200hz",
-             "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz"] + ROBUSTNESS_EXTRA
+             "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz",
+             "paper_a_compound_ramp_scheduled", "paper_a_compound_ramp_fixed_theta",
+             "paper_a_pid_ramp"] + ROBUSTNESS_EXTRA
     with tempfile.TemporaryDirectory() as tmp:
         r = {n: simulate(ambd, n + ".json", tmp) for n in names}
 
@@ -435,18 +490,25 @@ def main():
                 fallback_note(r["paper_a_gnf_ramp_50_300hz"]), triple(tuple(min(x) for x in red)),
                 triple(tuple(x[-1] for x in red))))
     L.append("")
+    ramp_table(r, L)
     cal = [e for e in r["paper_a_compound_200hz"]["events"] if e["type"] == "runout_calibrated"]
     if cal:
         t = cal[0]["table"]
         L.append("## Runout calibration (slow roll at 2 Hz, `paper_a_compound_200hz.json`)")
         L.append("")
-        L.append("| axis | measured 1x runout | plant |")
-        L.append("|---|---|---|")
-        truth = {"x": "0.200 um at 0 deg", "y": "0.200 um at -90 deg"}
+        L.append("| axis | order | measured runout | plant |")
+        L.append("|---|---|---|---|")
+        with open(os.path.join(REPO, "config", "plants", "paper_a.json")) as f:
+            plant_runout = json.load(f)["params"]["runout"]["value"]
+        # y lags x by 90 deg in each harmonic's own phase (docs/plant.md).
+        truth = {(ax, h["order"]): "%.3f um at %.0f deg" % (
+            h["amplitude_m"] * 1e6, h["phase_deg"] - (90 if ax == "y" else 0))
+            for h in plant_runout for ax in ("x", "y")}
         for ax, lst in zip(t["axes"], t["per_axis"]):
-            h = lst[0]
-            L.append("| %s | %.4f um at %.2f deg | %s |" % (ax, h["amplitude_m"] * 1e6,
-                                                           h["phase_deg"], truth.get(ax, "")))
+            for h in lst:
+                L.append("| %s | %dx | %.4f um at %.2f deg | %s |" % (
+                    ax, h["order"], h["amplitude_m"] * 1e6, h["phase_deg"],
+                    truth.get((ax, h["order"]), "")))
         L.append("")
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out, "w") as f:

@@ -149,5 +149,23 @@ TEST(CompoundDesign, PaperGainsAreStableButSlowAtFiveX) {
   EXPECT_LT(loop.tau_s(w5, 200.0), 0.66);
 }
 
+// Why the RC alone lags a ramp at low speed: below the PID's crossover S0 is small (the PID
+// fights the current the RC injects) and G_f's lead has little gain, so |X| at 3x of 55 Hz is a
+// sixth of that at 200 Hz; with a quarter of the revolutions per second its 1/e time is 0.24 s
+// against 0.022 s. On a 20 Hz/s ramp a target that moves with speed (the PID's response to an
+// uncalibrated runout harmonic, C(j k Omega) r_k) is then held only 21 dB below PID only at 55 Hz
+// (docs/results/paper_a.md, ramp section); the runout table removes that target.
+TEST(CompoundDesign, LowHarmonicsAtLowSpeedLearnAnOrderOfMagnitudeSlower) {
+  const auto c = shipped("config/controllers/compound_paper_a.json");
+  const RcLoop loop(as_compound(c), 1.0, 1.0);
+  const double w3_55 = 2.0 * std::numbers::pi * 55.0 * 3;
+  const double w3_200 = 2.0 * std::numbers::pi * 200.0 * 3;
+  const double w5_55 = 2.0 * std::numbers::pi * 55.0 * 5;
+  EXPECT_NEAR(loop.tau_s(w3_55, 55.0), 0.242, 0.005);
+  EXPECT_NEAR(loop.tau_s(w5_55, 55.0), 0.090, 0.005);
+  EXPECT_GT(loop.tau_s(w3_55, 55.0), 10.0 * loop.tau_s(w3_200, 200.0));
+  EXPECT_LT(std::abs(loop.x(w3_55, 1.0)), std::abs(loop.x(w3_200, 1.0)) / 6.0);
+}
+
 }  // namespace
 }  // namespace ambd::control
