@@ -13,6 +13,7 @@
 #include "control/adaptive_notch.hpp"
 
 #include "daemon/harmonic_analysis.hpp"
+#include "daemon/json_reader.hpp"
 #include "daemon/plant_params.hpp"
 #include "daemon/scenario.hpp"
 
@@ -271,6 +272,32 @@ TEST(HarmonicStability, EigenvalueGainLimitOfTheFullSchemeSitsAtTheSmallGainBoun
     // The shipped gain is inside at both speeds.
     EXPECT_LT(m->design.rc_params.gain_A_per_A, rc_gain_limit(at50, m->design.theta_rad, 0.1));
   }
+}
+
+}  // namespace
+}  // namespace ambd::control
+
+namespace ambd::control {
+namespace {
+
+TEST(HarmonicStability, ShippedGainIsInsideTheEigenvalueLimitAlongTheScheduledRamp) {
+  // The ramp (paper_a_compound_ramp_scheduled.json) runs 50 -> 300 Hz with theta from the
+  // shipped schedule; the shipped K_rc must be inside the eigenvalue limit at each speed there
+  // (at the scheduled theta: 0.0144 A/A at 50 Hz is the least, 0.019-0.022 from 100 Hz up,
+  // against 0.0101).
+  const config::JsonSource schedule = config::load_json_file(
+      daemon::resolve_repo_path("config/supervisor/theta_schedule_paper_a_compound.json"));
+  int checked = 0;
+  for (const nlohmann::json& p : schedule.root.at("points")) {
+    const double speed_hz = p.at("speed_hz").get<double>();
+    if (speed_hz < 50.0 || speed_hz > 300.0 || std::fmod(speed_hz, 50.0) != 0.0) continue;
+    SCOPED_TRACE(speed_hz);
+    const double theta_rad = p.at("theta_deg").get<double>() * std::numbers::pi / 180.0;
+    const PlaneClosedLoop loop(shipped().plant, shipped().design, speed_hz);
+    EXPECT_LT(1.2 * shipped().design.rc_params.gain_A_per_A, rc_gain_limit(loop, theta_rad, 0.1));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 6);
 }
 
 }  // namespace
