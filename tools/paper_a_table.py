@@ -283,7 +283,10 @@ def ramp_table(r, lines):
     lines.append("| method | scenario (PID-only reference) | windows | speed [Hz] | smallest"
                  " below PID 1x / 3x / 5x [dB] | at [Hz] | at the end [dB] | goal |")
     lines.append("|---|---|---|---|---|---|---|---|")
-    rows = [("compound, scheduled theta", "paper_a_compound_ramp_scheduled", "paper_a_pid_ramp"),
+    rows = [("compound, scheduled theta, runout 1x/3x/5x calibrated",
+             "paper_a_compound_ramp_scheduled", "paper_a_pid_ramp"),
+            ("compound, scheduled theta, runout 1x calibrated (3x/5x left to the RC)",
+             "paper_a_compound_ramp_scheduled_rc", "paper_a_pid_ramp"),
             ("compound, theta fixed at paper A's -170 deg", "paper_a_compound_ramp_fixed_theta",
              "paper_a_pid_ramp"),
             ("generalized notch", "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz")]
@@ -296,9 +299,10 @@ def ramp_table(r, lines):
             label, fallback_note(r[name]), name, ref, len(hz), hz[0], hz[-1], triple(worst), at,
             triple(tuple(x[-1] for x in red)), "met" if ok else "not met"))
     lines.append("")
-    lines.append("The compound controller subtracts the calibrated 1x, 3x and 5x runout. With only"
-                 " 1x calibrated (3x and 5x left to the RC) the scheduled ramp held 3x 21.4 dB and"
-                 " 5x 29.0 dB below PID only near 55 Hz: the RC's target there, the PID's response"
+    lines.append("The ramp controller (`compound_paper_a_runout_135.json`) subtracts the calibrated"
+                 " 1x, 3x and 5x runout; the fixed-speed scenarios above use `compound_paper_a.json`,"
+                 " 1x only, so that 3x and 5x are the RC's. With only 1x calibrated (the second row)"
+                 " the scheduled ramp misses the goal at 3x and 5x near 55 Hz: the RC's target there, the PID's response"
                  " to the runout, moves with speed, and at low speed the RC follows slowly (1/e"
                  " 0.24 s at 3x of 55 Hz against 0.022 s at 200 Hz, `compound_design_test.cpp`)."
                  " In model A the runout is the only source of 3x and 5x, and the noise-free slow roll"
@@ -359,7 +363,8 @@ def main():
              "paper_a_gnf_200hz_plant_plus20", "paper_a_gnf_200hz_kx_plus20",
              "paper_a_gnf_200hz_kx_plus20_ki_minus20", "model_c_gnf_200hz",
              "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz",
-             "paper_a_compound_ramp_scheduled", "paper_a_compound_ramp_fixed_theta",
+             "paper_a_compound_ramp_scheduled", "paper_a_compound_ramp_scheduled_rc",
+             "paper_a_compound_ramp_fixed_theta",
              "paper_a_pid_ramp"] + ROBUSTNESS_EXTRA
     with tempfile.TemporaryDirectory() as tmp:
         r = {n: simulate(ambd, n + ".json", tmp) for n in names}

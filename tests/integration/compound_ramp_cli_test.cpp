@@ -5,6 +5,7 @@
 // 2 Hz of speed each: a longer window's DFT at the mean speed smears the PID-only reference's
 // 3x and 5x chirps and under-reads them by up to 8 dB at 0.5 s). Sensor noise is off in the
 // three scenarios: in 0.1 s windows it alone reads about -10 dB re 1 N at 3x and 5x.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -54,6 +55,32 @@ TEST(CompoundRamp, ScheduledThetaCompensatesAlongTheRampFixedThetaFallsBack) {
     EXPECT_NEAR(force_db(fixed, name, "1"), force_db(pid, name, "1"), 1.0) << name;
   }
   EXPECT_NEAR(scheduled["windows"]["ramp_124"]["rotor_hz"].get<double>(), 299.0, 0.5);
+}
+
+// With only 1x runout calibrated the repetitive controller carries 3x and 5x: the schedule
+// still keeps it stable the whole ramp and 1x meets the goal; 3x and 5x fall short at low speed
+// (21.4 / 29.0 dB at 55 Hz, the RC's slow learning there) and recover above it.
+TEST(CompoundRamp, RepetitiveControllerAloneOnThreeAndFiveXIsStableAlongTheRamp) {
+  const json pid = simulate("paper_a_pid_ramp");
+  const json rc = simulate("paper_a_compound_ramp_scheduled_rc");
+  EXPECT_EQ(rc["final_state"], "compensating");
+  EXPECT_TRUE(rc["supervised"]["fallback_t_s"].is_null());
+  EXPECT_EQ(rc["touchdowns"], 0);
+  double worst_3x_db = 1e9;
+  for (int w = 0; w < 125; ++w) {
+    char name[16];
+    std::snprintf(name, sizeof name, "ramp_%03d", w);
+    EXPECT_LT(force_db(rc, name, "1"), force_db(pid, name, "1") - 30.0) << name;
+    const double r3 = force_db(pid, name, "3") - force_db(rc, name, "3");
+    worst_3x_db = std::min(worst_3x_db, r3);
+    // Above 150 Hz (window 50 on) the RC is fast enough for the goal at 3x and 5x.
+    if (w >= 50) {
+      for (const char* o : {"3", "5"}) {
+        EXPECT_LT(force_db(rc, name, o), force_db(pid, name, o) - 30.0) << name << " " << o;
+      }
+    }
+  }
+  EXPECT_GT(worst_3x_db, 15.0);
 }
 
 }  // namespace

@@ -62,7 +62,7 @@ TEST(CompoundFactory, ShippedFileBuildsWhatItDescribes) {
   EXPECT_DOUBLE_EQ(p.gcm.k_x_N_m, 2.8e6);
   EXPECT_TRUE(p.gcm_feedforward);
   EXPECT_NEAR(p.current_loop_delay_s, 1.5e-4, 1e-12);
-  EXPECT_EQ(p.runout_orders, (std::vector<int>{1, 3, 5}));
+  EXPECT_EQ(p.runout_orders, std::vector<int>{1});
   EXPECT_DOUBLE_EQ(p.rc_forgetting_1x, 0.99);
   EXPECT_FALSE(cc->compensating());  // switched on by a command, from the PID steady state
 }
