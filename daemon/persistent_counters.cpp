@@ -67,7 +67,9 @@ bool is_trip(const supervisor::Event& e) noexcept {
   using supervisor::Reason;
   using supervisor::State;
   if (e.type != supervisor::EventType::kTransition) return false;
-  if (e.to != State::kLanding && e.to != State::kFaulted) return false;
+  if (e.to != State::kLanding && e.to != State::kDegradedLanding && e.to != State::kFaulted) {
+    return false;
+  }
   return !supervisor::is_command(e.reason) && e.reason != Reason::kLandingComplete &&
          e.reason != Reason::kNone;
 }

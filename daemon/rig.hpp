@@ -2,6 +2,7 @@
 // The one interface the real-time loop drives hardware through. Backends: the sim rig (the
 // built-in plant, daemon/sim_rig.hpp) and, later, the CAN rig. Every method is called from the
 // RT thread once per period and must be real-time safe.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -25,6 +26,10 @@ struct RigSample {
 struct RigCommand {
   control::AxisArray current_ref_A{};  ///< finite, within the limiter's bounds
   bool coils_on = false;               ///< false: the amplifiers are disabled, whatever the refs
+  /// Per axis, with coils_on: false disables that axis's amplifiers (no bias, no control
+  /// current), e.g. an axis whose displacement sensor failed. Axis a is energised iff
+  /// coils_on && axis_coils_on[a].
+  std::array<bool, control::kMaxAxes> axis_coils_on{true, true, true, true};
   double speed_setpoint_hz = 0.0;      ///< for the drive
 };
 

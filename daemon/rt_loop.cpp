@@ -70,24 +70,21 @@ RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor
 }
 
 bool RtLoop::sample_is_bad(const RigSample& s) noexcept {
-  if (s.flagged_stale) return true;
-  if (have_seq_ && s.seq == last_seq_) return true;  // repeated: the rig did not refresh
-  // Each axis on its own: one frozen probe among live ones is the usual failure.
-  bool stuck = false;
-  for (std::size_t a = 0; a < axes_; ++a) {
-    const bool same = have_seq_ && s.measurement.displacement_m[a] == last_displacement_m_[a];
-    repeats_[a] = same ? repeats_[a] + 1 : 0;
-    stuck =
-        stuck || (config_.sanity.stuck_samples > 0 && repeats_[a] >= config_.sanity.stuck_samples);
-  }
-  last_displacement_m_ = s.measurement.displacement_m;
-  if (stuck) return true;
+  // Each axis on its own: one frozen or failed probe among live ones is the usual failure,
+  // and the supervisor can still land on the others.
+  axis_bad_ = {};
   for (std::size_t a = 0; a < axes_; ++a) {
     const double x = s.measurement.displacement_m[a];
-    if (!std::isfinite(x) || std::abs(x) > config_.sanity.max_displacement_m) return true;
-    if (!std::isfinite(s.measurement.current_A[a])) return true;
+    const bool same = have_seq_ && x == last_displacement_m_[a];
+    repeats_[a] = same ? repeats_[a] + 1 : 0;
+    const bool stuck =
+        config_.sanity.stuck_samples > 0 && repeats_[a] >= config_.sanity.stuck_samples;
+    axis_bad_[a] = stuck || !std::isfinite(x) || std::abs(x) > config_.sanity.max_displacement_m ||
+                   !std::isfinite(s.measurement.current_A[a]);
   }
-  return false;
+  last_displacement_m_ = s.measurement.displacement_m;
+  if (s.flagged_stale) return true;
+  return have_seq_ && s.seq == last_seq_;  // repeated: the rig did not refresh
 }
 
 void RtLoop::run_controller(const control::Measurement& m) noexcept {
@@ -131,9 +128,14 @@ void RtLoop::limit(std::array<bool, control::kMaxAxes>& saturated) noexcept {
         saturated[a] = true;
         i = std::clamp(i, -limit_A, limit_A);
       }
-      const double previous = command_.coils_on ? command_.current_ref_A[a] : 0.0;
+      const double previous =
+          command_.coils_on && command_.axis_coils_on[a] ? command_.current_ref_A[a] : 0.0;
       out[a] = std::clamp(i, previous - step_A, previous + step_A);
     }
+  }
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    command_.axis_coils_on[a] = !decision_.failed_axes[a];
+    if (decision_.failed_axes[a]) out[a] = 0.0;  // no slew: the amplifier is disabled
   }
   command_.current_ref_A = out;
   command_.coils_on = decision_.coils_on;
@@ -179,7 +181,9 @@ void RtLoop::push_events(double now_s) noexcept {
 void RtLoop::period(double now_s) noexcept {
   // 1. The rig's sample, and whether it can be trusted.
   const RigStatus read_status = rig_.read(sample_);
-  bool bad = read_status != RigStatus::kOk || sample_is_bad(sample_);
+  const bool stale = sample_is_bad(sample_) || read_status != RigStatus::kOk;
+  bool bad = stale;
+  for (std::size_t a = 0; a < axes_; ++a) bad = bad || axis_bad_[a];
   if (read_status != RigStatus::kOk) {
     ++status_.rig_errors;
     notice(LoopNotice::kRigReadFailed, now_s, static_cast<double>(read_status));
@@ -193,7 +197,8 @@ void RtLoop::period(double now_s) noexcept {
   in.measurement = sample_.measurement;
   in.speed_valid =
       std::isfinite(sample_.measurement.speed_hz) && sample_.measurement.speed_hz >= 0.0;
-  in.sample_stale = bad;
+  in.sample_stale = stale;
+  in.displacement_bad = axis_bad_;
   in.harmonic_diverged = compensation_ != nullptr && compensation_->compensation_status().diverged;
   in.current_saturated = saturated_;
   in.overrun_streak = overrun_streak_;
@@ -211,7 +216,22 @@ void RtLoop::period(double now_s) noexcept {
 
   // 3. The controller as the decision says, then the limiter. A bad sample is not fed to the
   // controller: the previous command is held (slew-limited) until the supervisor decides.
-  if (!bad || decision_.mode == ControllerMode::kOff) run_controller(sample_.measurement);
+  // The axes the supervisor has given up (their coils off) do not count: the controller sees
+  // them at their reference, so a coupled controller's other outputs stay finite.
+  bool usable = !stale;
+  control::Measurement fed = sample_.measurement;
+  for (std::size_t a = 0; a < axes_; ++a) {
+    if (decision_.failed_axes[a]) {
+      fed.displacement_m[a] = decision_.position_ref_m[a];
+      fed.current_A[a] = 0.0;
+    } else {
+      usable = usable && !axis_bad_[a];
+    }
+  }
+  if (usable || decision_.mode == ControllerMode::kOff) run_controller(fed);
+  for (std::size_t a = 0; a < axes_; ++a) {
+    if (decision_.failed_axes[a]) raw_ref_A_[a] = 0.0;
+  }
   if (!finite_all(raw_ref_A_, axes_)) {
     ++status_.non_finite_commands;
     notice(LoopNotice::kNonFiniteCommand, now_s, 0.0);

@@ -134,6 +134,8 @@ class RtLoop {
   [[nodiscard]] const LoopStatus& counters() const noexcept { return status_; }
 
  private:
+  /// Whether the whole sample is stale (flagged, repeated); the per-axis verdicts (out of
+  /// range, non-finite, frozen) go to axis_bad_.
   bool sample_is_bad(const RigSample& sample) noexcept;
   void run_controller(const control::Measurement& m) noexcept;
   void limit(std::array<bool, control::kMaxAxes>& saturated) noexcept;
@@ -156,6 +158,7 @@ class RtLoop {
   std::uint64_t last_seq_ = 0;
   control::AxisArray last_displacement_m_{};
   std::array<std::uint32_t, control::kMaxAxes> repeats_{};
+  std::array<bool, control::kMaxAxes> axis_bad_{};  // this sample's per-axis sanity verdict
   bool have_seq_ = false;
   supervisor::Decision decision_{};
   supervisor::ControllerMode previous_mode_ = supervisor::ControllerMode::kOff;

@@ -28,6 +28,7 @@ void spin_for(double seconds) noexcept {
 SimRig::SimRig(std::unique_ptr<plant::Plant> plant, double period_s, const SimRigConfig& config)
     : plant_(std::move(plant)), period_s_(period_s), config_(config) {
   if (!plant_) throw std::invalid_argument("SimRig: no plant");
+  coil_switch_ = dynamic_cast<plant::CoilSwitch*>(plant_.get());
   if (!(period_s_ > 0.0) || !std::isfinite(period_s_)) {
     throw std::invalid_argument("SimRig: the period must be positive");
   }
@@ -79,13 +80,24 @@ RigStatus SimRig::write(const RigCommand& command) noexcept {
   }
   plant_->set_speed_hz(motor_speed_hz_);
   // Coils off: the amplifiers are disabled, no current whatever the references say.
+  std::array<bool, control::kMaxAxes> energised{};
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    energised[a] = command.coils_on && command.axis_coils_on[a];
+  }
   control::AxisArray now{};
-  if (command.coils_on) now = command.current_ref_A;
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    if (energised[a]) now[a] = command.current_ref_A[a];
+  }
   if (!delay_line_.empty()) {
     std::swap(now, delay_line_[next_]);
     next_ = (next_ + 1) % delay_line_.size();
-    if (!command.coils_on) now = {};  // disabling the amplifiers is not delayed
+    // Disabling the amplifiers is not delayed.
+    for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+      if (!energised[a]) now[a] = 0.0;
+    }
   }
+  // A coil-biased bearing loses its bias (and negative stiffness) with its amplifiers.
+  if (coil_switch_ != nullptr) coil_switch_->set_coils_energised(energised);
   if (injector_ != nullptr) {
     injector_->corrupt_command(now);
     const FaultInjector::UnbalanceAdded u = injector_->unbalance();

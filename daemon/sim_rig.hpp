@@ -6,6 +6,10 @@
 // further sample of delay holds it back one period more (the scenario's
 // computation_delay_samples).
 //
+// Coils: an axis is energised iff the command's coils_on and its axis_coils_on; a plant that
+// is a plant::CoilSwitch (models A and C) then also loses that axis's bias, so a de-energised
+// axis has no magnetic force at all.
+//
 // The motor: the speed follows the command's setpoint with an acceleration limit (or, for a
 // scenario's speed profile, an imposed speed). Faults: an optional FaultInjector corrupts the
 // samples on the way in and the amplifier on the way out, and steps the plant's unbalance.
@@ -13,6 +17,7 @@
 #include <optional>
 #include <vector>
 
+#include "control/plant/coil_switch.hpp"
 #include "control/plant/plant.hpp"
 #include "daemon/fault_injector.hpp"
 #include "daemon/rig.hpp"
@@ -58,6 +63,7 @@ class SimRig final : public Rig {
   double period_s_;
   SimRigConfig config_;
   FaultInjector* injector_ = nullptr;
+  plant::CoilSwitch* coil_switch_ = nullptr;  // the plant, if its coils carry the bias
   std::optional<double> imposed_speed_hz_;
   double motor_speed_hz_ = 0.0;
   std::vector<control::AxisArray> delay_line_;  // slot next_ holds the command due now

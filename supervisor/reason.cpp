@@ -8,6 +8,8 @@ std::string_view to_string(Reason reason) noexcept {
       return "none";
     case Reason::kSensorFault:
       return "sensor_fault";
+    case Reason::kAxisSensorFault:
+      return "axis_sensor_fault";
     case Reason::kZoneD:
       return "zone_d";
     case Reason::kSaturation:
@@ -68,6 +70,8 @@ int severity(Reason reason) noexcept {
   switch (reason) {
     case Reason::kSensorFault:
       return 4;  // no control possible: coils off
+    case Reason::kAxisSensorFault:
+      return 3;  // the healthy axes land, the failed ones' coils off
     case Reason::kZoneD:
     case Reason::kSaturation:
     case Reason::kOverrunStreak:
@@ -114,6 +118,7 @@ bool is_command(Reason reason) noexcept {
       return true;
     case Reason::kNone:
     case Reason::kSensorFault:
+    case Reason::kAxisSensorFault:
     case Reason::kZoneD:
     case Reason::kSaturation:
     case Reason::kOverrunStreak:

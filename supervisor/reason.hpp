@@ -11,6 +11,9 @@ enum class Reason : std::uint8_t {
   kNone,
   // Automatic triggers, the event column of the transition table.
   kSensorFault,         ///< bad (stale or non-finite) samples for bad_sample_dwell_s
+  /// Bad readings on some axes only (the rest of the sample good, at least one axis left
+  /// healthy, not already in a degraded landing) for bad_sample_dwell_s
+  kAxisSensorFault,
   kZoneD,               ///< ISO 14839-2 zone D (also its alarm, before the dwell)
   kSaturation,          ///< current saturated (also its alarm, before the dwell)
   kOverrunStreak,       ///< the loop overran overrun_streak_limit periods in a row

@@ -16,6 +16,8 @@ std::string_view to_string(State state) noexcept {
       return "fallback";
     case State::kLanding:
       return "landing";
+    case State::kDegradedLanding:
+      return "degraded_landing";
     case State::kFaulted:
       return "faulted";
   }

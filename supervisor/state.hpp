@@ -13,9 +13,12 @@ enum class State : std::uint8_t {
   kCompensating,  ///< PID + harmonic compensation, theta scheduled by the measured speed
   kFallback,      ///< PID only after the harmonic compensation diverged; retry policy
   kLanding,       ///< the reference ramps back to the touchdown position, then coils off
+  /// A landing after some axes' sensors failed: those axes' coils off (no force, no negative
+  /// stiffness), the others land by the landing ramp, then coils off.
+  kDegradedLanding,
   kFaulted,       ///< tripped, coils off; only an operator reset leaves it
 };
-inline constexpr std::size_t kStateCount = 7;
+inline constexpr std::size_t kStateCount = 8;
 
 /// What the controller is to run this period.
 enum class ControllerMode : std::uint8_t {

@@ -46,18 +46,31 @@ double Supervisor::advance_clock(double now_s) noexcept {
 Supervisor::Assessment Supervisor::assess(const SupervisorInputs& in) const noexcept {
   Assessment a;
   const control::Measurement& m = in.measurement;
-  a.sample_good = !in.sample_stale;
+  bool any_new_bad = false;
+  bool any_healthy = false;
   for (std::size_t i = 0; i < config_.axes; ++i) {
-    a.sample_good =
-        a.sample_good && std::isfinite(m.displacement_m[i]) && std::isfinite(m.current_A[i]);
+    const bool bad = in.displacement_bad[i] || !std::isfinite(m.displacement_m[i]) ||
+                     !std::isfinite(m.current_A[i]);
+    a.any_bad = a.any_bad || bad;
+    a.bad_axes[i] = bad && !failed_axes_[i];
+    any_new_bad = any_new_bad || a.bad_axes[i];
+    any_healthy = any_healthy || (!bad && !failed_axes_[i]);
     a.any_saturated = a.any_saturated || in.current_saturated[i];
   }
+  a.any_bad = a.any_bad || in.sample_stale;
+  a.sample_good = !in.sample_stale && !any_new_bad;
+  // One degradation only: a further axis failing in the degraded landing is a sensor fault.
+  a.axes_degradable = !in.sample_stale && any_new_bad && any_healthy &&
+                      state_ != State::kDegradedLanding;
   if (a.sample_good) {
-    // The touchdown ring is round: a plane's (x, y) pair is judged by its radius.
+    // The touchdown ring is round: a plane's (x, y) pair is judged by its radius (a failed
+    // axis's coordinate unknown, taken as 0).
+    auto coordinate = [&](std::size_t i) {
+      return i < config_.axes && !failed_axes_[i] ? m.displacement_m[i] : 0.0;
+    };
     double radius_m = 0.0;
     for (std::size_t i = 0; i < config_.axes; i += 2) {
-      const double y = i + 1 < config_.axes ? m.displacement_m[i + 1] : 0.0;
-      radius_m = std::max(radius_m, std::hypot(m.displacement_m[i], y));
+      radius_m = std::max(radius_m, std::hypot(coordinate(i), coordinate(i + 1)));
     }
     a.max_fraction = radius_m / config_.min_clearance_m;
   }
@@ -78,6 +91,7 @@ Supervisor::Watch Supervisor::watch_of(State state) noexcept {
     case State::kFallback:
       return {.zones = true, .speed = true, .centring = false};
     case State::kLanding:
+    case State::kDegradedLanding:
     case State::kFaulted:
       return {};
   }
@@ -124,7 +138,7 @@ void Supervisor::update_monitors(double now, const SupervisorInputs& in, const A
   raise_or_clear(Alarm::kZoneC, zone_ >= control::IsoZone::kC, w.zones, peak_fraction, now, d);
   raise_or_clear(Alarm::kZoneD, zone_ == control::IsoZone::kD, w.zones, peak_fraction, now, d);
   raise_or_clear(Alarm::kSaturation, a.any_saturated, true, 0.0, now, d);
-  raise_or_clear(Alarm::kBadSample, !a.sample_good, true, 0.0, now, d);
+  raise_or_clear(Alarm::kBadSample, a.any_bad, true, 0.0, now, d);
   raise_or_clear(Alarm::kOverrun, in.overrun_streak > 0, true,
                  static_cast<double>(in.overrun_streak), now, d);
   raise_or_clear(Alarm::kSpeedInvalid, !a.speed_valid, w.speed, 0.0, now, d);
@@ -151,7 +165,9 @@ bool Supervisor::occurring(Reason event, double now, const SupervisorInputs& in,
                            const Assessment& a) const noexcept {
   switch (event) {
     case Reason::kSensorFault:
-      return bad_sample_.held_for(config_.bad_sample_dwell_s, now);
+      return bad_sample_.held_for(config_.bad_sample_dwell_s, now) && !a.axes_degradable;
+    case Reason::kAxisSensorFault:
+      return bad_sample_.held_for(config_.bad_sample_dwell_s, now) && a.axes_degradable;
     case Reason::kZoneD:
       return zone_d_.held_for(config_.zone_d_dwell_s, now);
     case Reason::kSaturation:
@@ -245,6 +261,7 @@ double Supervisor::value_of(Reason event, double now, const SupervisorInputs& in
     case Reason::kLevitationTimeout:
       return last_max_fraction_;
     case Reason::kSensorFault:
+    case Reason::kAxisSensorFault:
       return bad_sample_.elapsed_s(now);
     case Reason::kSaturation:
       return saturation_.elapsed_s(now);
@@ -285,6 +302,7 @@ control::AxisArray Supervisor::reference_at(double now) const noexcept {
     case State::kLevitating:
       return levitation_ramp_.at(now);
     case State::kLanding:
+    case State::kDegradedLanding:
       return landing_ramp_.at(now);
     case State::kIdle:
     case State::kLevitated:
@@ -297,7 +315,8 @@ control::AxisArray Supervisor::reference_at(double now) const noexcept {
 }
 
 void Supervisor::apply(Action action, Reason event, double now, const SupervisorInputs& in,
-                       const OperatorCommand* command, Decision& d) noexcept {
+                       const Assessment& a, const OperatorCommand* command,
+                       Decision& d) noexcept {
   switch (action) {
     case Action::kStartLevitation:
       touchdown_m_ = {};
@@ -322,6 +341,15 @@ void Supervisor::apply(Action action, Reason event, double now, const Supervisor
     case Action::kTripCoilsOff:
       latched_trip_ = event;
       return;
+    case Action::kTripAxesOff:
+      latched_trip_ = event;
+      for (std::size_t i = 0; i < config_.axes; ++i) {
+        failed_axes_[i] = failed_axes_[i] || a.bad_axes[i];
+      }
+      bad_sample_.reset();  // the failed axes no longer count: a fresh dwell for the rest
+      landing_ramp_.start(reference_at(now), touchdown_m_, now, config_.land_ramp_s);
+      landing_after_trip_ = true;
+      return;
     case Action::kCoilsOff:
       return;
     case Action::kEnableCompensation:
@@ -345,6 +373,7 @@ void Supervisor::apply(Action action, Reason event, double now, const Supervisor
       return;
     case Action::kClearTrip:
       latched_trip_ = Reason::kNone;
+      failed_axes_ = {};
       landing_after_trip_ = false;
       retries_used_ = 0;
       return;
@@ -354,10 +383,11 @@ void Supervisor::apply(Action action, Reason event, double now, const Supervisor
 void Supervisor::fire(const Transition& row, double now, const SupervisorInputs& in,
                       const Assessment& a, const OperatorCommand* command, Decision& d) noexcept {
   const State from = state_;
-  apply(row.action, row.event, now, in, command, d);  // in the old state: landing needs its ref
+  apply(row.action, row.event, now, in, a, command, d);  // in the old state: landing needs its ref
   state_ = row.to;
   const Event e{.t_s = now,
-                .type = row.from == row.to ? EventType::kCommandAccepted : EventType::kTransition,
+                .type = command != nullptr && row.from == row.to ? EventType::kCommandAccepted
+                                                                 : EventType::kTransition,
                 .reason = row.event,
                 .from = from,
                 .to = row.to,
@@ -411,6 +441,7 @@ void Supervisor::write_outputs(double now, const Assessment& a, Decision& d) noe
       break;
     case State::kLevitating:
     case State::kLanding:
+    case State::kDegradedLanding:
       d.coils_on = true;
       d.mode = ControllerMode::kPid;
       speed_target_hz_ = 0.0;  // the drive spins only a levitated rotor
@@ -452,6 +483,11 @@ void Supervisor::write_outputs(double now, const Assessment& a, Decision& d) noe
     if (alarms_[i].active()) d.alarms |= bit(static_cast<Alarm>(i));
   }
   d.latched_trip = latched_trip_;
+  d.failed_axes = failed_axes_;
+  // A failed axis has no reference to follow: its coils are off.
+  for (std::size_t i = 0; i < config_.axes; ++i) {
+    if (failed_axes_[i]) d.position_ref_m[i] = 0.0;
+  }
   d.retries_used = retries_used_;
 }
 

@@ -18,6 +18,8 @@
 //
 // What the controller must do with a Decision (the contract of the compound controller):
 // - mode kOff: command zero current (the daemon also opens the coils).
+// - failed_axes (degraded landing, and faulted after it): zero current and coils off on
+//   these axes; their readings are not fed to the controller (replaced by the reference).
 // - reset_controller (one period, at the levitate command): reset() before step().
 // - restart_compensation (one period, on entering compensating): reset the harmonic parts and
 //   their divergence monitor before step(), so `harmonic_diverged` of the next update is
@@ -61,6 +63,9 @@ struct SupervisorInputs {
   control::Measurement measurement{};
   bool speed_valid = false;   ///< the speed signal is present and plausible
   bool sample_stale = false;  ///< the rig flagged this sample stale, repeated, missing or corrupt
+  /// Per axis: this axis's displacement reading is not to be trusted (out of range, frozen),
+  /// the rest of the sample may be. A non-finite reading counts without being flagged.
+  std::array<bool, control::kMaxAxes> displacement_bad{};
   /// The harmonic controller's health: its notch diverged (NotchDivergenceMonitor::tripped())
   /// or a stability check failed. Looked at only while compensating.
   bool harmonic_diverged = false;
@@ -87,6 +92,9 @@ struct Decision {
   control::IsoZone zone = control::IsoZone::kA;  ///< judged while levitated (any mode), else A
   std::uint32_t alarms = 0;                      ///< bit(Alarm) of each active alarm
   Reason latched_trip = Reason::kNone;           ///< the trip that faulted (or is landing) us
+  /// The axes whose sensors failed (kAxisSensorFault), latched until the reset: while the
+  /// coils are on these axes' coils are off and their current zero.
+  std::array<bool, control::kMaxAxes> failed_axes{};
   std::uint32_t retries_used = 0;
   std::optional<CommandReply> reply;  ///< the answer to this period's command
   EventList events;
@@ -108,7 +116,11 @@ class Supervisor {
  private:
   // What one update's inputs amount to, computed once.
   struct Assessment {
-    bool sample_good = false;
+    bool sample_good = false;  // nothing bad outside the failed axes
+    bool any_bad = false;      // something bad, the failed axes included (the alarm)
+    // Bad this sample, only some axes, outside failed_axes_, and an axis left healthy.
+    bool axes_degradable = false;
+    std::array<bool, control::kMaxAxes> bad_axes{};  // outside failed_axes_
     double max_fraction = 0.0;  // largest plane radius / clearance, this sample (if good)
     bool any_saturated = false;
     bool speed_valid = false;
@@ -137,7 +149,7 @@ class Supervisor {
   void fire(const Transition& row, double now, const SupervisorInputs& in, const Assessment& a,
             const OperatorCommand* command, Decision& d) noexcept;
   void apply(Action action, Reason event, double now, const SupervisorInputs& in,
-             const OperatorCommand* command, Decision& d) noexcept;
+             const Assessment& a, const OperatorCommand* command, Decision& d) noexcept;
   CommandReply handle_command(const OperatorCommand& command, bool preempted, double now,
                               const SupervisorInputs& in, const Assessment& a,
                               Decision& d) noexcept;
@@ -167,6 +179,7 @@ class Supervisor {
   control::AxisArray touchdown_m_{};
   bool landing_after_trip_ = false;
   Reason latched_trip_ = Reason::kNone;
+  std::array<bool, control::kMaxAxes> failed_axes_{};
 
   CompensationParts parts_{};
   std::uint32_t retries_used_ = 0;

@@ -57,6 +57,8 @@ std::string_view to_string(Action action) noexcept {
       return "trip_landing";
     case Action::kTripCoilsOff:
       return "trip_coils_off";
+    case Action::kTripAxesOff:
+      return "trip_axes_off";
     case Action::kCoilsOff:
       return "coils_off";
     case Action::kEnableCompensation:

@@ -32,6 +32,7 @@ enum class Action : std::uint8_t {
   kStartLanding,        ///< ramp from the present reference to the touchdown position
   kTripLanding,         ///< latch the trip, then as kStartLanding
   kTripCoilsOff,        ///< latch the trip; coils off at once
+  kTripAxesOff,         ///< latch the trip; the failed axes' coils off, the others land
   kCoilsOff,            ///< the landing is done
   kEnableCompensation,  ///< set the parts, reset the retry count, restart the harmonic parts
   kRetryCompensation,   ///< count the retry, restart the harmonic parts
@@ -59,11 +60,12 @@ inline constexpr auto kTransitions = [] {
   using enum Reason;
   using enum Guard;
   using enum Action;
-  return std::array<Transition, 37>{{
+  return std::array<Transition, 44>{{
       // from        event                        guard                 to             action
       {kIdle,         kLevitateCommand,            kSensorsPlausible,    kLevitating,   kStartLevitation},
 
       {kLevitating,   kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
+      {kLevitating,   kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kLevitating,   kSaturation,                 kAlways,              kLanding,      kTripLanding},
       {kLevitating,   kOverrunStreak,              kAlways,              kLanding,      kTripLanding},
       {kLevitating,   kLevitationTimeout,          kAlways,              kLanding,      kTripLanding},
@@ -71,6 +73,7 @@ inline constexpr auto kTransitions = [] {
       {kLevitating,   kLandCommand,                kAlways,              kLanding,      kStartLanding},
 
       {kLevitated,    kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
+      {kLevitated,    kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kLevitated,    kZoneD,                      kAlways,              kLanding,      kTripLanding},
       {kLevitated,    kSaturation,                 kAlways,              kLanding,      kTripLanding},
       {kLevitated,    kOverrunStreak,              kAlways,              kLanding,      kTripLanding},
@@ -79,6 +82,7 @@ inline constexpr auto kTransitions = [] {
       {kLevitated,    kSetSpeedCommand,            kSpeedInLimits,       kLevitated,    kSetSpeed},
 
       {kCompensating, kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
+      {kCompensating, kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kCompensating, kZoneD,                      kAlways,              kLanding,      kTripLanding},
       {kCompensating, kSaturation,                 kAlways,              kLanding,      kTripLanding},
       {kCompensating, kOverrunStreak,              kAlways,              kLanding,      kTripLanding},
@@ -90,6 +94,7 @@ inline constexpr auto kTransitions = [] {
       {kCompensating, kSetSpeedCommand,            kSpeedInLimits,       kCompensating, kSetSpeed},
 
       {kFallback,     kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
+      {kFallback,     kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kFallback,     kZoneD,                      kAlways,              kLanding,      kTripLanding},
       {kFallback,     kSaturation,                 kAlways,              kLanding,      kTripLanding},
       {kFallback,     kOverrunStreak,              kAlways,              kLanding,      kTripLanding},
@@ -100,8 +105,12 @@ inline constexpr auto kTransitions = [] {
       {kFallback,     kSetSpeedCommand,            kSpeedInLimits,       kFallback,     kSetSpeed},
 
       {kLanding,      kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
+      {kLanding,      kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kLanding,      kLandingComplete,            kLandingAfterTrip,    kFaulted,      kCoilsOff},
       {kLanding,      kLandingComplete,            kLandingByOperator,   kIdle,         kCoilsOff},
+
+      {kDegradedLanding, kSensorFault,             kAlways,              kFaulted,      kTripCoilsOff},
+      {kDegradedLanding, kLandingComplete,         kAlways,              kFaulted,      kCoilsOff},
 
       {kFaulted,      kResetCommand,               kAlways,              kIdle,         kClearTrip},
   }};

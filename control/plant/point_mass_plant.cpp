@@ -96,7 +96,7 @@ void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) 
   const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
   const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);
   if (params_.integration == Integration::kExactAwayFromRing && !has_added_unbalance_ &&
-      advance_exact(dt_s, ref_x_A, ref_y_A)) {
+      !any_coil_off_ && advance_exact(dt_s, ref_x_A, ref_y_A)) {
     return;
   }
   const double omega = kinematics_.omega_rad_s();
@@ -116,10 +116,13 @@ void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) 
     const ContactForce contact = touchdown_.force(pos, vel, omega);
     ds(0) = s(2);
     ds(1) = s(3);
-    ds(2) = (k_x * s(0) + k_i * s(4) + f_u.x() + contact.force_N.x()) * inv_mass_per_kg_;
-    ds(3) = (k_x * s(1) + k_i * s(5) + f_u.y() + contact.force_N.y()) * inv_mass_per_kg_ - g;
-    ds(4) = amplifier_.current_rate_A_s(s(4), ref_x_A);
-    ds(5) = amplifier_.current_rate_A_s(s(5), ref_y_A);
+    const double on_x = energised_[0];
+    const double on_y = energised_[1];
+    ds(2) = (on_x * (k_x * s(0) + k_i * s(4)) + f_u.x() + contact.force_N.x()) * inv_mass_per_kg_;
+    ds(3) =
+        (on_y * (k_x * s(1) + k_i * s(5)) + f_u.y() + contact.force_N.y()) * inv_mass_per_kg_ - g;
+    ds(4) = on_x * amplifier_.current_rate_A_s(s(4), ref_x_A);
+    ds(5) = on_y * amplifier_.current_rate_A_s(s(5), ref_y_A);
   };
   auto after_sub_step = [&](State& s, double) noexcept {
     s(4) = amplifier_.limit_current(s(4));
@@ -162,6 +165,16 @@ bool PointMassPlant::advance_exact(double dt_s, double ref_x_A, double ref_y_A) 
   return true;
 }
 
+void PointMassPlant::set_coils_energised(const std::array<bool, control::kMaxAxes>& on) noexcept {
+  any_coil_off_ = false;
+  for (std::size_t a = 0; a < 2; ++a) {
+    energised_[a] = on[a] ? 1.0 : 0.0;
+    // A disabled amplifier drives no current: the coil's current is gone with its bias.
+    if (!on[a]) state_(4 + static_cast<int>(a)) = 0.0;
+    any_coil_off_ = any_coil_off_ || !on[a];
+  }
+}
+
 bool PointMassPlant::set_added_unbalance(double eccentricity_m, double phase_rad) noexcept {
   if (!(std::isfinite(eccentricity_m) && eccentricity_m >= 0.0 && std::isfinite(phase_rad))) {
     return false;
@@ -194,7 +207,7 @@ void PointMassPlant::signals(std::span<double> out) const noexcept {
     const auto k = static_cast<std::size_t>(a);
     out[0 + k] = state_(a);
     out[2 + k] = state_(4 + a);
-    out[4 + k] = params_.k_x_N_m * state_(a) + params_.k_i_N_A * state_(4 + a);
+    out[4 + k] = energised_[k] * (params_.k_x_N_m * state_(a) + params_.k_i_N_A * state_(4 + a));
     out[6 + k] = contact.force_N(a);
   }
 }

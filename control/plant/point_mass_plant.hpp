@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "control/plant/amplifier.hpp"
+#include "control/plant/coil_switch.hpp"
 #include "control/plant/contact_counter.hpp"
 #include "control/plant/exact_linear_step.hpp"
 #include "control/plant/integration.hpp"
@@ -46,6 +47,8 @@ struct PointMassParams {
 /// m x'' = k_x x + k_i i_x + f_u,x + f_c,x
 /// m y'' = k_x y + k_i i_y + f_u,y + f_c,y - m g
 /// i' = (i_ref - i) / tau, limited; f_u the unbalance, f_c the touchdown ring.
+/// The bias flux comes from the coils: an axis whose coils are switched off (CoilSwitch) has
+/// neither term, k_x a + k_i i_a = 0, and its current is held at zero.
 /// State [x, y, x', y', i_x, i_y]. Axes {"x", "y"}. The rotor starts resting on the ring at
 /// y = -clearance, at rest, with zero coil current.
 ///
@@ -61,7 +64,10 @@ struct PointMassParams {
 /// k_x a + k_i i_a [N], the magnetic force of the bearing on the rotor, positive along +a
 /// (the housing carries the equal and opposite reaction; spectra are the same);
 /// "f_contact_<a>" force of the touchdown ring on the rotor [N].
-class PointMassPlant final : public Plant, public Linearisable, public UnbalanceStep {
+class PointMassPlant final : public Plant,
+                             public Linearisable,
+                             public UnbalanceStep,
+                             public CoilSwitch {
  public:
   static constexpr int kStates = 6;
   using State = Eigen::Matrix<double, kStates, 1>;
@@ -99,6 +105,10 @@ class PointMassPlant final : public Plant, public Linearisable, public Unbalance
   /// exact step's model holds the configured unbalance only).
   bool set_added_unbalance(double eccentricity_m, double phase_rad) noexcept override;
 
+  /// Real-time safe. While an axis is off, every period is integrated by RK4 (the exact
+  /// step's model has every coil energised). All axes start energised.
+  void set_coils_energised(const std::array<bool, control::kMaxAxes>& on) noexcept override;
+
   [[nodiscard]] const State& state() const noexcept { return state_; }
   [[nodiscard]] const PointMassParams& params() const noexcept { return params_; }
   [[nodiscard]] int sub_steps() const noexcept { return rk4_.sub_steps(); }
@@ -116,6 +126,8 @@ class PointMassPlant final : public Plant, public Linearisable, public Unbalance
   Unbalance unbalance_;
   Unbalance added_unbalance_;
   bool has_added_unbalance_ = false;
+  std::array<double, 2> energised_{1.0, 1.0};  ///< 1: coils on, 0: off (no bias, no force)
+  bool any_coil_off_ = false;
   Sensor sensor_;
   RotorKinematics kinematics_;
   Rk4<kStates> rk4_;

@@ -22,8 +22,10 @@ void script(long k, const Decision& last, SupervisorInputs& in) {
   in.command.reset();
   in.harmonic_diverged = false;
   in.sample_stale = false;
+  in.displacement_bad = {};
   in.current_saturated = {};
   const long cycle = k % 50000;  // two rounds
+  const bool second_round = k >= 50000;
   const double t = static_cast<double>(cycle) * kTs;
   in.speed_valid = true;
   in.measurement.speed_hz = 100.0 + 50.0 * std::sin(t);
@@ -52,7 +54,7 @@ void script(long k, const Decision& last, SupervisorInputs& in) {
       in.harmonic_diverged = true;
       break;
     case 35000:
-      in.overrun_streak = 20;  // trip to landing
+      if (!second_round) in.overrun_streak = 20;  // trip to landing
       break;
     case 35001:
       in.overrun_streak = 0;
@@ -63,6 +65,8 @@ void script(long k, const Decision& last, SupervisorInputs& in) {
     default:
       break;
   }
+  // The second round's trip: the x sensor fails (a degraded landing).
+  if (second_round && cycle >= 35000 && cycle < 35100) in.displacement_bad[0] = true;
   if (cycle > 20000 && cycle < 20100) in.current_saturated[0] = true;  // an alarm
   if (cycle > 25000 && cycle < 25003) in.sample_stale = true;          // an alarm
   if (cycle > 30000 && cycle < 30050) in.measurement.displacement_m[0] += 0.45 * kClearance_m;

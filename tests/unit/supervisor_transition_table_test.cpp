@@ -53,6 +53,11 @@ void prepare(Bench& b, const Transition& row) {
         b.command(OperatorCommand::land());
       }
       return;
+    case State::kDegradedLanding:
+      b.levitate();
+      b.in.displacement_bad[0] = true;
+      ASSERT_TRUE(b.run_until_state(State::kDegradedLanding, 1.0));
+      return;
     case State::kFaulted:
       b.fault();
       return;
@@ -65,6 +70,9 @@ void stimulate(Bench& b, const Transition& row) {
   switch (row.event) {
     case Reason::kSensorFault:
       b.in.sample_stale = true;
+      return;
+    case Reason::kAxisSensorFault:
+      b.in.displacement_bad[1] = true;
       return;
     case Reason::kZoneD:
       b.follow = false;
@@ -136,6 +144,7 @@ void stimulate(Bench& b, const Transition& row) {
 double expected_delay_s(const Transition& row, const SupervisorConfig& c) {
   switch (row.event) {
     case Reason::kSensorFault:
+    case Reason::kAxisSensorFault:
       return c.bad_sample_dwell_s;
     case Reason::kZoneD:
       return c.zone_d_dwell_s;
@@ -194,8 +203,8 @@ TEST(SupervisorTransitionTable, EveryRowFiresAfterItsDwell) {
       const Decision d = b.step();
       for (std::size_t e = logged; e < b.log.size(); ++e) {
         const Event& ev = b.log[e];
-        const EventType want =
-            row.from == row.to ? EventType::kCommandAccepted : EventType::kTransition;
+        const EventType want = by_command && row.from == row.to ? EventType::kCommandAccepted
+                                                                 : EventType::kTransition;
         fired = fired || (ev.type == want && ev.reason == row.event && ev.from == row.from &&
                           ev.to == row.to);
       }
@@ -257,7 +266,7 @@ TEST(SupervisorTransitionTable, OnlyAResetLeavesFaulted) {
 
 TEST(SupervisorTransitionTable, EveryCoilsOnStateTripsOnASensorFault) {
   for (State s : {State::kLevitating, State::kLevitated, State::kCompensating, State::kFallback,
-                  State::kLanding}) {
+                  State::kLanding, State::kDegradedLanding}) {
     bool found = false;
     for (const Transition& row : kTransitions) {
       found = found || (row.from == s && row.event == Reason::kSensorFault &&
@@ -278,7 +287,7 @@ TEST(SupervisorTransitionTable, CommandsWithoutARowAreRefusedAsWrongState) {
                                                    OperatorCommand::reset(6)};
   const std::array<State, kStateCount> states = {
       State::kIdle,     State::kLevitating, State::kLevitated, State::kCompensating,
-      State::kFallback, State::kLanding,    State::kFaulted};
+      State::kFallback, State::kLanding,    State::kDegradedLanding, State::kFaulted};
   int refused = 0;
   for (State s : states) {
     for (const OperatorCommand& c : commands) {

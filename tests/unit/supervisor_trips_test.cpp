@@ -138,7 +138,8 @@ TEST(SupervisorTrips, AStaleSensorFaultsAfterItsDwellAndAShorterBurstDoesNot) {
 }
 
 TEST(SupervisorTrips, NonFiniteDisplacementOrCurrentIsABadSample) {
-  for (int which = 0; which < 3; ++which) {
+  // One axis's reading non-finite: that axis is given up, the other lands; both: coils off.
+  for (int which = 0; which < 4; ++which) {
     SCOPED_TRACE(which);
     Bench b;
     ASSERT_NO_FATAL_FAILURE(b.compensate());
@@ -146,8 +147,18 @@ TEST(SupervisorTrips, NonFiniteDisplacementOrCurrentIsABadSample) {
     if (which == 0) b.in.measurement.displacement_m[1] = std::nan("");
     if (which == 1) b.in.measurement.current_A[0] = -std::numeric_limits<double>::infinity();
     if (which == 2) b.in.measurement.displacement_m[0] = std::numeric_limits<double>::infinity();
-    ASSERT_TRUE(b.run_until_state(State::kFaulted, 0.01));
-    EXPECT_EQ(b.last.latched_trip, Reason::kSensorFault);
+    if (which == 3) b.in.measurement.displacement_m = {std::nan(""), std::nan(""), 0.0, 0.0};
+    if (which < 3) {
+      const std::size_t axis = which == 0 ? 1 : 0;
+      ASSERT_TRUE(b.run_until_state(State::kDegradedLanding, 0.01));
+      EXPECT_EQ(b.last.latched_trip, Reason::kAxisSensorFault);
+      EXPECT_TRUE(b.last.coils_on);
+      EXPECT_TRUE(b.last.failed_axes[axis]);
+      EXPECT_FALSE(b.last.failed_axes[1 - axis]);
+    } else {
+      ASSERT_TRUE(b.run_until_state(State::kFaulted, 0.01));
+      EXPECT_EQ(b.last.latched_trip, Reason::kSensorFault);
+    }
     // Nothing non-finite leaves.
     EXPECT_TRUE(std::isfinite(b.last.displacement_fraction));
     for (const Event& e : b.log) EXPECT_TRUE(std::isfinite(e.value));
