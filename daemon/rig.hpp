@@ -30,7 +30,7 @@ struct RigCommand {
   /// current), e.g. an axis whose displacement sensor failed. Axis a is energised iff
   /// coils_on && axis_coils_on[a].
   std::array<bool, control::kMaxAxes> axis_coils_on{true, true, true, true};
-  double speed_setpoint_hz = 0.0;      ///< for the drive
+  double speed_setpoint_hz = 0.0;  ///< for the drive
 };
 
 struct RigHealth {

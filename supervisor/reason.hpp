@@ -10,7 +10,7 @@ namespace ambd::supervisor {
 enum class Reason : std::uint8_t {
   kNone,
   // Automatic triggers, the event column of the transition table.
-  kSensorFault,         ///< bad (stale or non-finite) samples for bad_sample_dwell_s
+  kSensorFault,  ///< bad (stale or non-finite) samples for bad_sample_dwell_s
   /// Bad readings on some axes only (the rest of the sample good, at least one axis left
   /// healthy, not already in a degraded landing) for bad_sample_dwell_s
   kAxisSensorFault,

@@ -16,7 +16,7 @@ enum class State : std::uint8_t {
   /// A landing after some axes' sensors failed: those axes' coils off (no force, no negative
   /// stiffness), the others land by the landing ramp, then coils off.
   kDegradedLanding,
-  kFaulted,       ///< tripped, coils off; only an operator reset leaves it
+  kFaulted,  ///< tripped, coils off; only an operator reset leaves it
 };
 inline constexpr std::size_t kStateCount = 8;
 

@@ -60,8 +60,8 @@ Supervisor::Assessment Supervisor::assess(const SupervisorInputs& in) const noex
   a.any_bad = a.any_bad || in.sample_stale;
   a.sample_good = !in.sample_stale && !any_new_bad;
   // One degradation only: a further axis failing in the degraded landing is a sensor fault.
-  a.axes_degradable = !in.sample_stale && any_new_bad && any_healthy &&
-                      state_ != State::kDegradedLanding;
+  a.axes_degradable =
+      !in.sample_stale && any_new_bad && any_healthy && state_ != State::kDegradedLanding;
   if (a.sample_good) {
     // The touchdown ring is round: a plane's (x, y) pair is judged by its radius (a failed
     // axis's coordinate unknown, taken as 0).
@@ -315,8 +315,7 @@ control::AxisArray Supervisor::reference_at(double now) const noexcept {
 }
 
 void Supervisor::apply(Action action, Reason event, double now, const SupervisorInputs& in,
-                       const Assessment& a, const OperatorCommand* command,
-                       Decision& d) noexcept {
+                       const Assessment& a, const OperatorCommand* command, Decision& d) noexcept {
   switch (action) {
     case Action::kStartLevitation:
       touchdown_m_ = {};

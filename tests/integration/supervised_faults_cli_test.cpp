@@ -37,16 +37,6 @@ void expect_nothing_non_finite(const json& s) {
   EXPECT_EQ(s["non_finite_commands"], 0);
 }
 
-// The speed at which a rotor dropped from the centre meets the touchdown ring with the coils
-// off (model A, config/plants/paper_a.json): y'' = (k_x / m) y - g from rest at 0 reaches
-// -c at cosh(w t) = 1 + c w^2 / g, with speed (g / w) sinh(w t).
-double free_drop_speed_m_s() {
-  const double k_x = 2.8e6, m = 25.98, g = 9.81, c = 250e-6;
-  const double w = std::sqrt(k_x / m);
-  const double ch = 1.0 + c * w * w / g;
-  return g / w * std::sqrt(ch * ch - 1.0);
-}
-
 void expect_bumpless_fallback(const json& r) {
   ASSERT_TRUE(r["ok"]) << r.dump(1);
   const json& s = r["supervised"];
@@ -92,32 +82,67 @@ TEST(SupervisedFaults, StableThetaDoesNotFallBack) {
   EXPECT_TRUE(r["supervised"]["diverged_t_s"].is_null());
 }
 
-void expect_sensor_trip(const json& r, double detect_s) {
+// The speed at which a rotor dropped from rest at the centre meets the ring when its y coils
+// are off (no bias, so no negative stiffness: docs/plant.md): sqrt(2 g c).
+double free_fall_speed_m_s() {
+  const double g = 9.81, c = 250e-6;
+  return std::sqrt(2.0 * g * c);
+}
+
+// A single-axis sensor fault: detected (stuck: sanity.stuck_samples) plus bad_sample_dwell_s
+// later the supervisor gives that axis up (coils off) and lands on the other; every touchdown
+// is in the degraded landing and no faster than max_speed_m_s.
+void expect_degraded_landing(const json& r, double detect_s, double max_speed_m_s) {
   ASSERT_TRUE(r["ok"]) << r.dump(1);
   const json& s = r["supervised"];
   expect_nothing_non_finite(s);
   const json start = first_event(r, "fault_start");
-  const json trip = first_event(r, "transition", "sensor_fault", "faulted");
+  const json trip = first_event(r, "transition", "axis_sensor_fault", "degraded_landing");
   ASSERT_FALSE(start.is_null());
   ASSERT_FALSE(trip.is_null());
-  // Detection (stuck: sanity.stuck_samples) plus bad_sample_dwell_s, and a period of slack.
   EXPECT_LE(trip["t_s"].get<double>() - start["t_s"].get<double>(), detect_s + 0.0005 + 2e-4);
+  EXPECT_TRUE(first_event(r, "transition", "sensor_fault", "faulted").is_null());
+  ASSERT_FALSE(first_event(r, "transition", "landing_complete", "faulted").is_null());
   EXPECT_EQ(r["final_state"], "faulted");
-  // Nothing touched down before the trip, and the drop is no harder than a drop from the
-  // centre with the coils off: the fault did not throw the rotor first.
+  EXPECT_TRUE(s["worst_zone"] == "A" || s["worst_zone"] == "B") << s["worst_zone"];
   ASSERT_GE(s["touchdowns"].size(), 1u);
   for (const json& t : s["touchdowns"]) {
-    EXPECT_EQ(t["state"], "faulted");
-    EXPECT_LE(t["radial_speed_m_s"].get<double>(), 1.05 * free_drop_speed_m_s());
+    EXPECT_EQ(t["state"], "degraded_landing");
+    EXPECT_LE(t["radial_speed_m_s"].get<double>(), max_speed_m_s);
   }
 }
 
-TEST(SupervisedFaults, DisplacementSensorNaNTripsWithoutANonFiniteCommand) {
-  expect_sensor_trip(simulate("config/scenarios/faults/sensor_nan.json"), 0.0);
+json with_fault_axis(const std::string& scenario, const std::string& axis) {
+  json sc = read_json_file(repo_path(scenario));
+  sc["faults"][0]["axis"] = axis;
+  const auto in = scratch_path("ambd_faults", sc["name"].get<std::string>() + "_" + axis + ".json");
+  write_json_file(in, sc);
+  return simulate(in.string());
 }
 
-TEST(SupervisedFaults, StuckDisplacementSensorIsDetectedAndTrips) {
-  expect_sensor_trip(simulate("config/scenarios/faults/sensor_stuck.json"), 0.010);
+TEST(SupervisedFaults, XSensorNaNLandsOnYAsSoftlyAsAControlledLanding) {
+  // x coils off: x drifts, y lands by the ramp (a controlled landing touches at ~1 mm/s).
+  expect_degraded_landing(simulate("config/scenarios/faults/sensor_nan.json"), 0.0, 0.005);
+}
+
+TEST(SupervisedFaults, YSensorNaNDropsNoFasterThanAFreeFallFromTheCentre) {
+  // y coils off: the rotor falls under gravity alone; x stays controlled.
+  expect_degraded_landing(with_fault_axis("config/scenarios/faults/sensor_nan.json", "y"), 0.0,
+                          free_fall_speed_m_s());
+}
+
+TEST(SupervisedFaults, StuckYSensorDropsWithinTheDetectionLatencysMargin) {
+  // The frozen reading goes undetected for sanity.stuck_samples (10 ms), while the controller
+  // acts on it and the rotor moves: the drop after it is up to ~15% faster than from rest.
+  expect_degraded_landing(simulate("config/scenarios/faults/sensor_stuck.json"), 0.010,
+                          1.15 * free_fall_speed_m_s());
+}
+
+TEST(SupervisedFaults, StuckXSensorDriftsIntoTheRingAtTheSpeedGainedBeforeDetection) {
+  // The 10 ms before detection let x run off under a held controller; with the x coils off it
+  // then drifts at that speed (~11 mm/s) into the ring, far below the 106 mm/s pulled drop.
+  expect_degraded_landing(with_fault_axis("config/scenarios/faults/sensor_stuck.json", "x"), 0.010,
+                          0.02);
 }
 
 TEST(SupervisedFaults, UnbalanceStepAlarmsThenTripsThenLands) {

@@ -203,8 +203,8 @@ TEST(SupervisorTransitionTable, EveryRowFiresAfterItsDwell) {
       const Decision d = b.step();
       for (std::size_t e = logged; e < b.log.size(); ++e) {
         const Event& ev = b.log[e];
-        const EventType want = by_command && row.from == row.to ? EventType::kCommandAccepted
-                                                                 : EventType::kTransition;
+        const EventType want =
+            by_command && row.from == row.to ? EventType::kCommandAccepted : EventType::kTransition;
         fired = fired || (ev.type == want && ev.reason == row.event && ev.from == row.from &&
                           ev.to == row.to);
       }
@@ -286,7 +286,7 @@ TEST(SupervisorTransitionTable, CommandsWithoutARowAreRefusedAsWrongState) {
                                                    OperatorCommand::set_speed(100.0, 5),
                                                    OperatorCommand::reset(6)};
   const std::array<State, kStateCount> states = {
-      State::kIdle,     State::kLevitating, State::kLevitated, State::kCompensating,
+      State::kIdle,     State::kLevitating, State::kLevitated,       State::kCompensating,
       State::kFallback, State::kLanding,    State::kDegradedLanding, State::kFaulted};
   int refused = 0;
   for (State s : states) {
