@@ -1,6 +1,7 @@
 // The fault scenarios of issue 5 through `ambd simulate` with the supervisor in the loop
 // (config/scenarios/faults/), each judged from its report: the events with their times, the
 // zones, the command steps, the touchdowns.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -112,30 +113,51 @@ void expect_degraded_landing(const json& r, double detect_s, double max_speed_m_
   }
 }
 
+// The scenario with its fault moved to axis, run twice: the second time with a window
+// "to_contact" from the fault to the first touchdown of the first run.
 json with_fault_axis(const std::string& scenario, const std::string& axis) {
   json sc = read_json_file(repo_path(scenario));
   sc["faults"][0]["axis"] = axis;
   const auto in = scratch_path("ambd_faults", sc["name"].get<std::string>() + "_" + axis + ".json");
   write_json_file(in, sc);
+  const json first = simulate(in.string());
+  if (first["supervised"]["touchdowns"].empty()) return first;
+  sc["windows"].push_back({{"name", "to_contact"},
+                           {"from_s", sc["faults"][0]["t_s"]},
+                           {"to_s", first["supervised"]["touchdowns"][0]["t_s"]}});
+  write_json_file(in, sc);
   return simulate(in.string());
+}
+
+// A y-sensor fault: x stays controlled, in zone A/B (below the bc fraction, 0.4 of the
+// 250 um clearance), until the rotor touches.
+void expect_x_held_until_contact(const json& r) {
+  ASSERT_TRUE(r["windows"].contains("to_contact")) << r.dump(1);
+  EXPECT_LE(r["windows"]["to_contact"]["peak"]["x_true"].get<double>(), 0.4 * 250e-6);
 }
 
 TEST(SupervisedFaults, XSensorNaNLandsOnYAsSoftlyAsAControlledLanding) {
   // x coils off: x drifts, y lands by the ramp (a controlled landing touches at ~1 mm/s).
-  expect_degraded_landing(simulate("config/scenarios/faults/sensor_nan.json"), 0.0, 0.005);
+  expect_degraded_landing(with_fault_axis("config/scenarios/faults/sensor_nan.json", "x"), 0.0,
+                          0.005);
 }
 
 TEST(SupervisedFaults, YSensorNaNDropsNoFasterThanAFreeFallFromTheCentre) {
   // y coils off: the rotor falls under gravity alone; x stays controlled.
-  expect_degraded_landing(with_fault_axis("config/scenarios/faults/sensor_nan.json", "y"), 0.0,
-                          free_fall_speed_m_s());
+  const json r = with_fault_axis("config/scenarios/faults/sensor_nan.json", "y");
+  expect_degraded_landing(r, 0.0, free_fall_speed_m_s());
+  expect_x_held_until_contact(r);
 }
 
-TEST(SupervisedFaults, StuckYSensorDropsWithinTheDetectionLatencysMargin) {
-  // The frozen reading goes undetected for sanity.stuck_samples (10 ms), while the controller
-  // acts on it and the rotor moves: the drop after it is up to ~15% faster than from rest.
-  expect_degraded_landing(simulate("config/scenarios/faults/sensor_stuck.json"), 0.010,
-                          1.15 * free_fall_speed_m_s());
+TEST(SupervisedFaults, StuckYSensorDropsNoFasterThanAFreeFallFromItsHighestPoint) {
+  // The frozen reading goes undetected for sanity.stuck_samples (10 ms) while the controller
+  // acts on it: the rotor rises first (~70 um), then falls from there under gravity alone,
+  // sqrt(2 g (c + y_max)) (~80 mm/s against 70 mm/s from the centre).
+  const json r = with_fault_axis("config/scenarios/faults/sensor_stuck.json", "y");
+  ASSERT_TRUE(r["windows"].contains("to_contact")) << r.dump(1);
+  const double rise_m = std::max(0.0, r["windows"]["to_contact"]["max"]["y_true"].get<double>());
+  expect_degraded_landing(r, 0.010, 1.01 * std::sqrt(2.0 * 9.81 * (250e-6 + rise_m)));
+  expect_x_held_until_contact(r);
 }
 
 TEST(SupervisedFaults, StuckXSensorDriftsIntoTheRingAtTheSpeedGainedBeforeDetection) {
