@@ -10,6 +10,7 @@
 
 #include "allocation_counter.hpp"
 #include "daemon/daemon_config.hpp"
+#include "daemon/fault_injector.hpp"
 #include "daemon/rt_loop.hpp"
 #include "daemon/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
@@ -190,6 +191,44 @@ TEST(RtLoop, LimiterClampsSlewsAndStopsNonFiniteCurrents) {
   LoopStatus s;
   ASSERT_TRUE(status->try_read(s));
   EXPECT_EQ(s.non_finite_commands, 30u);
+}
+
+TEST(RtLoop, AFailedXSensorSwitchesOffTheXCoilsAndLandsOnY) {
+  Bench b;
+  ASSERT_TRUE(b.commands->try_push(OperatorCommand::levitate()));
+  b.run_for(1.0);
+  ASSERT_EQ(b.loop.last_decision().state, State::kLevitated);
+  b.drain();
+  FaultSpec nan_x;
+  nan_x.t_s = b.rig.plant().time_s();
+  nan_x.kind = FaultKind::kGarbage;  // NaN on x from now on
+  FaultInjector injector({nan_x}, 2, 1);
+  b.rig.set_fault_injector(&injector);
+
+  const ::ambd::test::AllocationCounter counter;
+  bool degraded = false;
+  const long n = std::lround(0.6 / b.Ts());
+  for (long i = 0; i < n; ++i, ++b.k) {
+    b.loop.period(static_cast<double>(b.k) * b.Ts());
+    const RigCommand& c = b.loop.last_command();
+    for (double a : c.current_ref_A) ASSERT_TRUE(std::isfinite(a));
+    if (b.loop.last_decision().state == State::kDegradedLanding) {
+      degraded = true;
+      // The x amplifier disabled with zero current, y under control.
+      EXPECT_TRUE(c.coils_on);
+      EXPECT_FALSE(c.axis_coils_on[0]);
+      EXPECT_TRUE(c.axis_coils_on[1]);
+      EXPECT_EQ(c.current_ref_A[0], 0.0);
+      EXPECT_EQ(b.rig.applied_A()[0], 0.0);
+    }
+    if (i % 1000 == 0) b.drain();
+  }
+  EXPECT_EQ(counter.allocations(), 0u);
+  EXPECT_TRUE(degraded);
+  EXPECT_EQ(b.loop.last_decision().state, State::kFaulted);  // landed: land ramp 0.3 s
+  EXPECT_TRUE(b.loop.last_decision().failed_axes[0]);
+  EXPECT_EQ(b.loop.counters().non_finite_commands, 0u);
+  b.rig.set_fault_injector(nullptr);
 }
 
 TEST(RtLoop, RepeatedSampleCountsAsBad) {
