@@ -142,7 +142,8 @@ void RigidRotorPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept
 void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   std::array<double, 4> ref_A{};
   for (std::size_t k = 0; k < 4; ++k) ref_A[k] = amplifier_.limit_reference(current_ref_A[k]);
-  if (params_.integration == Integration::kExactAwayFromRing && advance_exact(dt_s, ref_A)) {
+  if (params_.integration == Integration::kExactAwayFromRing && !any_coil_off_ &&
+      advance_exact(dt_s, ref_A)) {
     return;
   }
   const double omega = kinematics_.omega_rad_s();
@@ -159,9 +160,11 @@ void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A)
     const Eigen::Vector2d iA(s(8), s(9));
     const Eigen::Vector2d iB(s(10), s(11));
     const Eigen::Vector2d fA =
-        bA.k_x_N_m * at_plane(s, l_m) + bA.k_i_N_A * iA + unbalance_[0].force_N(phasor, omega);
+        energised_[0].cwiseProduct(bA.k_x_N_m * at_plane(s, l_m) + bA.k_i_N_A * iA) +
+        unbalance_[0].force_N(phasor, omega);
     const Eigen::Vector2d fB =
-        bB.k_x_N_m * at_plane(s, -l_m) + bB.k_i_N_A * iB + unbalance_[1].force_N(phasor, omega);
+        energised_[1].cwiseProduct(bB.k_x_N_m * at_plane(s, -l_m) + bB.k_i_N_A * iB) +
+        unbalance_[1].force_N(phasor, omega);
     const Eigen::Vector2d cA =
         touchdown_.force(at_plane(s, l_td), velocity_at_plane(s, l_td), omega).force_N;
     const Eigen::Vector2d cB =
@@ -174,7 +177,8 @@ void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A)
     ds(6) = (moment.x() - gyro * s(7)) * inv_jr_;
     ds(7) = (moment.y() + gyro * s(6)) * inv_jr_;
     for (int k = 0; k < 4; ++k) {
-      ds(8 + k) = amplifier_.current_rate_A_s(s(8 + k), ref_A[static_cast<std::size_t>(k)]);
+      ds(8 + k) = energised_[static_cast<std::size_t>(k / 2)](k % 2) *
+                  amplifier_.current_rate_A_s(s(8 + k), ref_A[static_cast<std::size_t>(k)]);
     }
   };
   auto after_sub_step = [&](State& s, double) noexcept {
@@ -254,6 +258,16 @@ control::Measurement RigidRotorPlant::sample() noexcept {
   return m;
 }
 
+void RigidRotorPlant::set_coils_energised(const std::array<bool, control::kMaxAxes>& on) noexcept {
+  any_coil_off_ = false;
+  for (std::size_t axis = 0; axis < 4; ++axis) {
+    energised_[axis / 2](static_cast<Eigen::Index>(axis % 2)) = on[axis] ? 1.0 : 0.0;
+    // A disabled amplifier drives no current: the coil's current is gone with its bias.
+    if (!on[axis]) state_(8 + static_cast<int>(axis)) = 0.0;
+    any_coil_off_ = any_coil_off_ || !on[axis];
+  }
+}
+
 void RigidRotorPlant::signals(std::span<double> out) const noexcept {
   if (out.size() != signal_names_.size()) return;
   const double omega = kinematics_.omega_rad_s();
@@ -262,8 +276,8 @@ void RigidRotorPlant::signals(std::span<double> out) const noexcept {
     const Eigen::Vector2d sensed = at_plane(state_, sign * params_.sensor_offset_m);
     const Eigen::Vector2d i = state_.segment<2>(8 + 2 * plane);
     const BearingCoefficients& b = params_.bearings[plane];
-    const Eigen::Vector2d f =
-        b.k_x_N_m * at_plane(state_, sign * params_.bearing_offset_m) + b.k_i_N_A * i;
+    const Eigen::Vector2d f = energised_[plane].cwiseProduct(
+        b.k_x_N_m * at_plane(state_, sign * params_.bearing_offset_m) + b.k_i_N_A * i);
     const double z_td = sign * params_.touchdown_offset_m;
     const Eigen::Vector2d c =
         touchdown_.force(at_plane(state_, z_td), velocity_at_plane(state_, z_td), omega).force_N;

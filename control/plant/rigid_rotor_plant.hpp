@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "control/plant/amplifier.hpp"
+#include "control/plant/coil_switch.hpp"
 #include "control/plant/contact_counter.hpp"
 #include "control/plant/exact_linear_step.hpp"
 #include "control/plant/integration.hpp"
@@ -84,7 +85,9 @@ struct RigidRotorParams {
 /// the end of the period are more than ring_margin_m() inside the clearance, RK4 sub-steps
 /// otherwise. The gyroscopic terms make the exact step depend on the speed: it interpolates
 /// between discretisations on a 1 Hz grid (ExactLinearStep).
-class RigidRotorPlant final : public Plant, public Linearisable {
+/// The bias comes from the coils, as in model A: an axis switched off (CoilSwitch) has no
+/// magnetic force at its bearing (neither k_x d nor k_i i) and zero current.
+class RigidRotorPlant final : public Plant, public Linearisable, public CoilSwitch {
  public:
   static constexpr int kStates = 12;
   using State = Eigen::Matrix<double, kStates, 1>;
@@ -120,6 +123,10 @@ class RigidRotorPlant final : public Plant, public Linearisable {
   /// The state ordering above; inputs i_ref per axis; outputs the sensor-plane displacements.
   /// The gyroscopic terms make it depend on speed_hz.
   [[nodiscard]] LinearModel linearised(double speed_hz) const override;
+
+  /// Real-time safe. While an axis is off, every period is integrated by RK4. All axes start
+  /// energised.
+  void set_coils_energised(const std::array<bool, control::kMaxAxes>& on) noexcept override;
 
   [[nodiscard]] const State& state() const noexcept { return state_; }
   [[nodiscard]] const RigidRotorParams& params() const noexcept { return params_; }
@@ -159,6 +166,8 @@ class RigidRotorPlant final : public Plant, public Linearisable {
   State state_ = State::Zero();
   double time_s_ = 0.0;
   bool finite_ = true;
+  std::array<Eigen::Vector2d, 2> energised_{Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones()};
+  bool any_coil_off_ = false;
   std::array<std::string, 4> axis_names_{"xA", "yA", "xB", "yB"};
   std::array<std::string, 16> signal_names_{
       "xA_true",      "yA_true",      "xB_true",      "yB_true",     "i_xA", "i_yA",

@@ -167,6 +167,32 @@ TEST(SupervisedFaults, StuckXSensorDriftsIntoTheRingAtTheSpeedGainedBeforeDetect
                           0.02);
 }
 
+TEST(SupervisedFaults, ModelCXASensorNaNLandsTheOtherAxesSoftly) {
+  // The same per-axis rule on the 4-axis rigid rotor: bearing A's x coils off, the other three
+  // axes land by the ramp. (Once all coils are off the rotor, spinning at 50 Hz with no bias
+  // to pin it, rattles on the rings as after any landing of model C: those contacts are in
+  // faulted, not judged here.)
+  json sc = read_json_file(repo_path("config/scenarios/faults/sensor_nan.json"));
+  sc["plant"] = {{"model", "C"},
+                 {"params", "config/plants/paper_a_rotor.json"},
+                 {"initial", {{"on_touchdown", true}}}};
+  sc["faults"][0]["axis"] = "xA";
+  const auto in = scratch_path("ambd_faults", "sensor_nan_model_c.json");
+  write_json_file(in, sc);
+  const json r = simulate(in.string());
+  ASSERT_TRUE(r["ok"]) << r.dump(1);
+  expect_nothing_non_finite(r["supervised"]);
+  ASSERT_FALSE(first_event(r, "transition", "axis_sensor_fault", "degraded_landing").is_null());
+  EXPECT_TRUE(first_event(r, "transition", "sensor_fault", "faulted").is_null());
+  int degraded = 0;
+  for (const json& t : r["supervised"]["touchdowns"]) {
+    if (t["state"] != "degraded_landing") continue;
+    ++degraded;
+    EXPECT_LE(t["radial_speed_m_s"].get<double>(), 0.005);
+  }
+  EXPECT_GE(degraded, 1);
+}
+
 TEST(SupervisedFaults, UnbalanceStepAlarmsThenTripsThenLands) {
   const json r = simulate("config/scenarios/faults/unbalance_step.json");
   ASSERT_TRUE(r["ok"]) << r.dump(1);

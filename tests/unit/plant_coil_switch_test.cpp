@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "control/plant/point_mass_plant.hpp"
+#include "control/plant/rigid_rotor_plant.hpp"
 
 namespace ambd::plant {
 namespace {
@@ -74,6 +75,34 @@ TEST(PlantCoilSwitch, SwitchingBackOnRestoresTheBearing) {
   p.set_coils_energised({true, true, true, true});
   p.step(1e-4, {});
   EXPECT_NEAR(signal(p, "f_x"), params.k_x_N_m * p.state()(0), 1e-6);
+}
+
+TEST(PlantCoilSwitch, ModelCAxesWithTheirCoilsOffAreFree) {
+  // All coils off: the level rotor at the centre falls as a free body, both planes alike.
+  RigidRotorParams params;
+  params.noise = {};
+  params.runout = {};
+  RigidRotorPlant p(params, 1);
+  p.place_rotor(Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero());
+  p.set_coils_energised({false, false, false, false});
+  const double dt_s = 1e-4;
+  const int steps = 50;
+  for (int k = 0; k < steps; ++k) p.step(dt_s, {1.0, 1.0, 1.0, 1.0});
+  const double t_s = dt_s * steps;
+  EXPECT_NEAR(p.state()(1), -0.5 * params.gravity_m_s2 * t_s * t_s, 1e-12);  // y
+  EXPECT_NEAR(p.state()(3), 0.0, 1e-15);                                     // level
+  EXPECT_NEAR(p.state()(0), 0.0, 1e-15);
+  std::vector<double> out(p.signal_names().size());
+  p.signals(out);
+  for (std::size_t a = 0; a < 4; ++a) EXPECT_EQ(out[8 + a], 0.0);  // f_<a>
+
+  // Bearing A's y off, B's on: B's negative stiffness pulls its end down faster, so end A
+  // (z = +l) stays higher: slope b > 0.
+  RigidRotorPlant q(params, 1);
+  q.place_rotor(Eigen::Vector4d::Zero(), Eigen::Vector4d::Zero());
+  q.set_coils_energised({true, false, true, true});
+  for (int k = 0; k < steps; ++k) q.step(dt_s, {});
+  EXPECT_GT(q.state()(3), 0.0);
 }
 
 }  // namespace
