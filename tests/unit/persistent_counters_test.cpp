@@ -93,6 +93,22 @@ TEST(PersistentCounters, TripLandingAndCoilsOffTripCountDifferently) {
   EXPECT_DOUBLE_EQ(c.levitated_s, 100.0 + 2.5 + 1.0);
 }
 
+TEST(PersistentCounters, ADegradedLandingIsATripAndATouchdown) {
+  // One axis uncontrolled on the way down (a drop, if it was y): counted as a touchdown, not
+  // as a landing, so the touchdown bearings' wear is not under-counted.
+  CounterTracker t(Counters{});
+  (void)t.on_event(transition(0.0, State::kIdle, State::kLevitating, Reason::kLevitateCommand));
+  EXPECT_TRUE(t.on_event(
+      transition(2.0, State::kLevitated, State::kDegradedLanding, Reason::kAxisSensorFault)));
+  EXPECT_TRUE(t.on_event(
+      transition(2.3, State::kDegradedLanding, State::kFaulted, Reason::kLandingComplete)));
+  const Counters& c = t.counters();
+  EXPECT_EQ(c.trips, 1u);
+  EXPECT_EQ(c.landings, 0u);
+  EXPECT_EQ(c.touchdowns, 1u);
+  EXPECT_DOUBLE_EQ(c.levitated_s, 2.3);
+}
+
 TEST(PersistentCounters, ForcedStopAndCrashInTheAirAreTouchdowns) {
   CounterTracker t(Counters{});
   (void)t.on_event(transition(1.0, State::kIdle, State::kLevitating, Reason::kLevitateCommand));

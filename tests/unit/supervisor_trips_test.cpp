@@ -165,6 +165,36 @@ TEST(SupervisorTrips, NonFiniteDisplacementOrCurrentIsABadSample) {
   }
 }
 
+TEST(SupervisorTrips, ADegradedLandingGivesUpTheFailedAxisAndLandsTheOther) {
+  Bench b;
+  ASSERT_NO_FATAL_FAILURE(b.compensate());
+  const SupervisorConfig& c = b.sup.config();
+  b.in.displacement_bad[0] = true;  // the x probe: the loop's sanity check said so
+  b.in.measurement.displacement_m[0] = std::nan("");
+  ASSERT_TRUE(b.run_until_state(State::kDegradedLanding, 0.01));
+  const double t0 = b.now();
+  EXPECT_TRUE(b.last.coils_on);
+  EXPECT_EQ(b.last.mode, ControllerMode::kPid);  // the harmonic parts fade out
+  EXPECT_TRUE(b.last.failed_axes[0]);
+  EXPECT_FALSE(b.last.failed_axes[1]);
+  // Half way down the ramp: y halfway to its touchdown position, x's reference 0.
+  b.run_for(0.5 * c.land_ramp_s);
+  EXPECT_EQ(b.sup.state(), State::kDegradedLanding);
+  EXPECT_EQ(b.last.position_ref_m[0], 0.0);
+  EXPECT_NEAR(b.last.position_ref_m[1], -0.5 * kClearance_m, 0.02 * kClearance_m);
+  // The healthy axis failing too: nothing left to land with.
+  b.in.displacement_bad[1] = true;
+  ASSERT_TRUE(b.run_until_state(State::kFaulted, 0.01));
+  EXPECT_LT(b.now() - t0, c.land_ramp_s);
+  EXPECT_EQ(b.last.latched_trip, Reason::kSensorFault);
+  EXPECT_FALSE(b.last.coils_on);
+  EXPECT_TRUE(b.last.failed_axes[0]);  // latched until the reset
+  b.in.displacement_bad = {};
+  b.rest_on_ring();
+  EXPECT_TRUE(b.command(OperatorCommand::reset()).reply->accepted);
+  EXPECT_FALSE(b.last.failed_axes[0]);
+}
+
 TEST(SupervisorTrips, AxesBeyondTheConfiguredOnesAreIgnored) {
   Bench b;  // 2 axes
   b.in.measurement.displacement_m[3] = std::nan("");
