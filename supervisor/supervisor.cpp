@@ -382,6 +382,8 @@ void Supervisor::apply(Action action, Reason event, double now, const Supervisor
 void Supervisor::fire(const Transition& row, double now, const SupervisorInputs& in,
                       const Assessment& a, const OperatorCommand* command, Decision& d) noexcept {
   const State from = state_;
+  // The event's value before the action: trip_axes_off restarts the bad-sample dwell.
+  const double value = value_of(row.event, now, in, a, command);
   apply(row.action, row.event, now, in, a, command, d);  // in the old state: landing needs its ref
   state_ = row.to;
   const Event e{.t_s = now,
@@ -391,7 +393,7 @@ void Supervisor::fire(const Transition& row, double now, const SupervisorInputs&
                 .from = from,
                 .to = row.to,
                 .command = command != nullptr ? row.event : Reason::kNone,
-                .value = value_of(row.event, now, in, a, command)};
+                .value = value};
   d.events.push(e);
 }
 

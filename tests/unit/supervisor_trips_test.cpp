@@ -173,6 +173,9 @@ TEST(SupervisorTrips, ADegradedLandingGivesUpTheFailedAxisAndLandsTheOther) {
   b.in.measurement.displacement_m[0] = std::nan("");
   ASSERT_TRUE(b.run_until_state(State::kDegradedLanding, 0.01));
   const double t0 = b.now();
+  const std::vector<Event> trips = b.events(EventType::kTransition, Reason::kAxisSensorFault);
+  ASSERT_EQ(trips.size(), 1u);
+  EXPECT_NEAR(trips[0].value, c.bad_sample_dwell_s, 1e-9);  // how long it was bad
   EXPECT_TRUE(b.last.coils_on);
   EXPECT_EQ(b.last.mode, ControllerMode::kPid);  // the harmonic parts fade out
   EXPECT_TRUE(b.last.failed_axes[0]);
