@@ -1,6 +1,7 @@
 // The fault scenarios of issue 5 through `ambd simulate` with the supervisor in the loop
 // (config/scenarios/faults/), each judged from its report: the events with their times, the
 // zones, the command steps, the touchdowns.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -35,16 +36,6 @@ json first_event(const json& report, const std::string& type, const std::string&
 void expect_nothing_non_finite(const json& s) {
   EXPECT_EQ(s["non_finite_applied"], 0);
   EXPECT_EQ(s["non_finite_commands"], 0);
-}
-
-// The speed at which a rotor dropped from the centre meets the touchdown ring with the coils
-// off (model A, config/plants/paper_a.json): y'' = (k_x / m) y - g from rest at 0 reaches
-// -c at cosh(w t) = 1 + c w^2 / g, with speed (g / w) sinh(w t).
-double free_drop_speed_m_s() {
-  const double k_x = 2.8e6, m = 25.98, g = 9.81, c = 250e-6;
-  const double w = std::sqrt(k_x / m);
-  const double ch = 1.0 + c * w * w / g;
-  return g / w * std::sqrt(ch * ch - 1.0);
 }
 
 void expect_bumpless_fallback(const json& r) {
@@ -92,32 +83,114 @@ TEST(SupervisedFaults, StableThetaDoesNotFallBack) {
   EXPECT_TRUE(r["supervised"]["diverged_t_s"].is_null());
 }
 
-void expect_sensor_trip(const json& r, double detect_s) {
+// The speed at which a rotor dropped from rest at the centre meets the ring when its y coils
+// are off (no bias, so no negative stiffness: docs/plant.md): sqrt(2 g c).
+double free_fall_speed_m_s() {
+  const double g = 9.81, c = 250e-6;
+  return std::sqrt(2.0 * g * c);
+}
+
+// A single-axis sensor fault: detected (stuck: sanity.stuck_samples) plus bad_sample_dwell_s
+// later the supervisor gives that axis up (coils off) and lands on the other; every touchdown
+// is in the degraded landing and no faster than max_speed_m_s.
+void expect_degraded_landing(const json& r, double detect_s, double max_speed_m_s) {
   ASSERT_TRUE(r["ok"]) << r.dump(1);
   const json& s = r["supervised"];
   expect_nothing_non_finite(s);
   const json start = first_event(r, "fault_start");
-  const json trip = first_event(r, "transition", "sensor_fault", "faulted");
+  const json trip = first_event(r, "transition", "axis_sensor_fault", "degraded_landing");
   ASSERT_FALSE(start.is_null());
   ASSERT_FALSE(trip.is_null());
-  // Detection (stuck: sanity.stuck_samples) plus bad_sample_dwell_s, and a period of slack.
   EXPECT_LE(trip["t_s"].get<double>() - start["t_s"].get<double>(), detect_s + 0.0005 + 2e-4);
+  EXPECT_TRUE(first_event(r, "transition", "sensor_fault", "faulted").is_null());
+  ASSERT_FALSE(first_event(r, "transition", "landing_complete", "faulted").is_null());
   EXPECT_EQ(r["final_state"], "faulted");
-  // Nothing touched down before the trip, and the drop is no harder than a drop from the
-  // centre with the coils off: the fault did not throw the rotor first.
+  EXPECT_TRUE(s["worst_zone"] == "A" || s["worst_zone"] == "B") << s["worst_zone"];
   ASSERT_GE(s["touchdowns"].size(), 1u);
   for (const json& t : s["touchdowns"]) {
-    EXPECT_EQ(t["state"], "faulted");
-    EXPECT_LE(t["radial_speed_m_s"].get<double>(), 1.05 * free_drop_speed_m_s());
+    EXPECT_EQ(t["state"], "degraded_landing");
+    EXPECT_LE(t["radial_speed_m_s"].get<double>(), max_speed_m_s);
   }
 }
 
-TEST(SupervisedFaults, DisplacementSensorNaNTripsWithoutANonFiniteCommand) {
-  expect_sensor_trip(simulate("config/scenarios/faults/sensor_nan.json"), 0.0);
+// The scenario with its fault moved to axis, run twice: the second time with a window
+// "to_contact" from the fault to the first touchdown of the first run.
+json with_fault_axis(const std::string& scenario, const std::string& axis) {
+  json sc = read_json_file(repo_path(scenario));
+  sc["faults"][0]["axis"] = axis;
+  const auto in = scratch_path("ambd_faults", sc["name"].get<std::string>() + "_" + axis + ".json");
+  write_json_file(in, sc);
+  const json first = simulate(in.string());
+  if (first["supervised"]["touchdowns"].empty()) return first;
+  sc["windows"].push_back({{"name", "to_contact"},
+                           {"from_s", sc["faults"][0]["t_s"]},
+                           {"to_s", first["supervised"]["touchdowns"][0]["t_s"]}});
+  write_json_file(in, sc);
+  return simulate(in.string());
 }
 
-TEST(SupervisedFaults, StuckDisplacementSensorIsDetectedAndTrips) {
-  expect_sensor_trip(simulate("config/scenarios/faults/sensor_stuck.json"), 0.010);
+// A y-sensor fault: x stays controlled, in zone A/B (below the bc fraction, 0.4 of the
+// 250 um clearance), until the rotor touches.
+void expect_x_held_until_contact(const json& r) {
+  ASSERT_TRUE(r["windows"].contains("to_contact")) << r.dump(1);
+  EXPECT_LE(r["windows"]["to_contact"]["peak"]["x_true"].get<double>(), 0.4 * 250e-6);
+}
+
+TEST(SupervisedFaults, XSensorNaNLandsOnYAsSoftlyAsAControlledLanding) {
+  // x coils off: x drifts, y lands by the ramp (a controlled landing touches at ~1 mm/s).
+  expect_degraded_landing(with_fault_axis("config/scenarios/faults/sensor_nan.json", "x"), 0.0,
+                          0.005);
+}
+
+TEST(SupervisedFaults, YSensorNaNDropsNoFasterThanAFreeFallFromTheCentre) {
+  // y coils off: the rotor falls under gravity alone; x stays controlled.
+  const json r = with_fault_axis("config/scenarios/faults/sensor_nan.json", "y");
+  expect_degraded_landing(r, 0.0, free_fall_speed_m_s());
+  expect_x_held_until_contact(r);
+}
+
+TEST(SupervisedFaults, StuckYSensorDropsNoFasterThanAFreeFallFromItsHighestPoint) {
+  // The frozen reading goes undetected for sanity.stuck_samples (10 ms) while the controller
+  // acts on it: the rotor rises first (~70 um), then falls from there under gravity alone,
+  // sqrt(2 g (c + y_max)) (~80 mm/s against 70 mm/s from the centre).
+  const json r = with_fault_axis("config/scenarios/faults/sensor_stuck.json", "y");
+  ASSERT_TRUE(r["windows"].contains("to_contact")) << r.dump(1);
+  const double rise_m = std::max(0.0, r["windows"]["to_contact"]["max"]["y_true"].get<double>());
+  expect_degraded_landing(r, 0.010, 1.01 * std::sqrt(2.0 * 9.81 * (250e-6 + rise_m)));
+  expect_x_held_until_contact(r);
+}
+
+TEST(SupervisedFaults, StuckXSensorDriftsIntoTheRingAtTheSpeedGainedBeforeDetection) {
+  // The 10 ms before detection let x run off under a held controller; with the x coils off it
+  // then drifts at that speed (~11 mm/s) into the ring, far below the 106 mm/s pulled drop.
+  expect_degraded_landing(with_fault_axis("config/scenarios/faults/sensor_stuck.json", "x"), 0.010,
+                          0.02);
+}
+
+TEST(SupervisedFaults, ModelCXASensorNaNLandsTheOtherAxesSoftly) {
+  // The same per-axis rule on the 4-axis rigid rotor: bearing A's x coils off, the other three
+  // axes land by the ramp. (Once all coils are off the rotor, spinning at 50 Hz with no bias
+  // to pin it, rattles on the rings as after any landing of model C: those contacts are in
+  // faulted, not judged here.)
+  json sc = read_json_file(repo_path("config/scenarios/faults/sensor_nan.json"));
+  sc["plant"] = {{"model", "C"},
+                 {"params", "config/plants/paper_a_rotor.json"},
+                 {"initial", {{"on_touchdown", true}}}};
+  sc["faults"][0]["axis"] = "xA";
+  const auto in = scratch_path("ambd_faults", "sensor_nan_model_c.json");
+  write_json_file(in, sc);
+  const json r = simulate(in.string());
+  ASSERT_TRUE(r["ok"]) << r.dump(1);
+  expect_nothing_non_finite(r["supervised"]);
+  ASSERT_FALSE(first_event(r, "transition", "axis_sensor_fault", "degraded_landing").is_null());
+  EXPECT_TRUE(first_event(r, "transition", "sensor_fault", "faulted").is_null());
+  int degraded = 0;
+  for (const json& t : r["supervised"]["touchdowns"]) {
+    if (t["state"] != "degraded_landing") continue;
+    ++degraded;
+    EXPECT_LE(t["radial_speed_m_s"].get<double>(), 0.005);
+  }
+  EXPECT_GE(degraded, 1);
 }
 
 TEST(SupervisedFaults, UnbalanceStepAlarmsThenTripsThenLands) {

@@ -138,7 +138,8 @@ TEST(SupervisorTrips, AStaleSensorFaultsAfterItsDwellAndAShorterBurstDoesNot) {
 }
 
 TEST(SupervisorTrips, NonFiniteDisplacementOrCurrentIsABadSample) {
-  for (int which = 0; which < 3; ++which) {
+  // One axis's reading non-finite: that axis is given up, the other lands; both: coils off.
+  for (int which = 0; which < 4; ++which) {
     SCOPED_TRACE(which);
     Bench b;
     ASSERT_NO_FATAL_FAILURE(b.compensate());
@@ -146,12 +147,55 @@ TEST(SupervisorTrips, NonFiniteDisplacementOrCurrentIsABadSample) {
     if (which == 0) b.in.measurement.displacement_m[1] = std::nan("");
     if (which == 1) b.in.measurement.current_A[0] = -std::numeric_limits<double>::infinity();
     if (which == 2) b.in.measurement.displacement_m[0] = std::numeric_limits<double>::infinity();
-    ASSERT_TRUE(b.run_until_state(State::kFaulted, 0.01));
-    EXPECT_EQ(b.last.latched_trip, Reason::kSensorFault);
+    if (which == 3) b.in.measurement.displacement_m = {std::nan(""), std::nan(""), 0.0, 0.0};
+    if (which < 3) {
+      const std::size_t axis = which == 0 ? 1 : 0;
+      ASSERT_TRUE(b.run_until_state(State::kDegradedLanding, 0.01));
+      EXPECT_EQ(b.last.latched_trip, Reason::kAxisSensorFault);
+      EXPECT_TRUE(b.last.coils_on);
+      EXPECT_TRUE(b.last.failed_axes[axis]);
+      EXPECT_FALSE(b.last.failed_axes[1 - axis]);
+    } else {
+      ASSERT_TRUE(b.run_until_state(State::kFaulted, 0.01));
+      EXPECT_EQ(b.last.latched_trip, Reason::kSensorFault);
+    }
     // Nothing non-finite leaves.
     EXPECT_TRUE(std::isfinite(b.last.displacement_fraction));
     for (const Event& e : b.log) EXPECT_TRUE(std::isfinite(e.value));
   }
+}
+
+TEST(SupervisorTrips, ADegradedLandingGivesUpTheFailedAxisAndLandsTheOther) {
+  Bench b;
+  ASSERT_NO_FATAL_FAILURE(b.compensate());
+  const SupervisorConfig& c = b.sup.config();
+  b.in.displacement_bad[0] = true;  // the x probe: the loop's sanity check said so
+  b.in.measurement.displacement_m[0] = std::nan("");
+  ASSERT_TRUE(b.run_until_state(State::kDegradedLanding, 0.01));
+  const double t0 = b.now();
+  const std::vector<Event> trips = b.events(EventType::kTransition, Reason::kAxisSensorFault);
+  ASSERT_EQ(trips.size(), 1u);
+  EXPECT_NEAR(trips[0].value, c.bad_sample_dwell_s, 1e-9);  // how long it was bad
+  EXPECT_TRUE(b.last.coils_on);
+  EXPECT_EQ(b.last.mode, ControllerMode::kPid);  // the harmonic parts fade out
+  EXPECT_TRUE(b.last.failed_axes[0]);
+  EXPECT_FALSE(b.last.failed_axes[1]);
+  // Half way down the ramp: y halfway to its touchdown position, x's reference 0.
+  b.run_for(0.5 * c.land_ramp_s);
+  EXPECT_EQ(b.sup.state(), State::kDegradedLanding);
+  EXPECT_EQ(b.last.position_ref_m[0], 0.0);
+  EXPECT_NEAR(b.last.position_ref_m[1], -0.5 * kClearance_m, 0.02 * kClearance_m);
+  // The healthy axis failing too: nothing left to land with.
+  b.in.displacement_bad[1] = true;
+  ASSERT_TRUE(b.run_until_state(State::kFaulted, 0.01));
+  EXPECT_LT(b.now() - t0, c.land_ramp_s);
+  EXPECT_EQ(b.last.latched_trip, Reason::kSensorFault);
+  EXPECT_FALSE(b.last.coils_on);
+  EXPECT_TRUE(b.last.failed_axes[0]);  // latched until the reset
+  b.in.displacement_bad = {};
+  b.rest_on_ring();
+  EXPECT_TRUE(b.command(OperatorCommand::reset()).reply->accepted);
+  EXPECT_FALSE(b.last.failed_axes[0]);
 }
 
 TEST(SupervisorTrips, AxesBeyondTheConfiguredOnesAreIgnored) {
