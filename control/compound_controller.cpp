@@ -92,8 +92,7 @@ void CompoundController::reset() noexcept {
   starting_ = compensating_;
   last_command_A_.fill(0.0);
   harmonic_A_.fill(0.0);
-  fade_pending_ = false;
-  fading_ = false;
+  fade_.clear();
 }
 
 // Bumpless hand-over to the PID alone. The PID has been fed the displacement without its
@@ -127,8 +126,7 @@ bool CompoundController::enable_compensation() noexcept {
     suspended_ = false;
   }
   fell_back_ = false;
-  fade_pending_ = false;
-  fading_ = false;
+  fade_.clear();
   for (NotchDivergenceMonitor& m : monitors_) m.reset();
   return true;
 }
@@ -136,8 +134,7 @@ bool CompoundController::enable_compensation() noexcept {
 void CompoundController::disable_compensation() noexcept {
   if (compensating_ && !suspended_) {
     rebase_pid();
-    held_A_ = harmonic_A_;
-    fade_pending_ = true;
+    fade_.hold(harmonic_A_);
   }
   compensating_ = false;
   suspended_ = false;
@@ -146,20 +143,9 @@ void CompoundController::disable_compensation() noexcept {
 }
 
 void CompoundController::fade_compensation(double weight) noexcept {
-  const double w = std::isfinite(weight) ? std::clamp(weight, 0.0, 1.0) : 0.0;
-  if (fade_pending_ && !compensating_) {
-    fade_pending_ = false;
-    // rebase_pid() made the PID continue from the whole last command; it continues from its
-    // own part, and the held harmonic part fades beside it.
-    AxisArray target{};
-    for (std::size_t a = 0; a < params_.axes; ++a) {
-      target[a] = last_command_A_[a] - held_A_[a] - pid_.axis(a).derivative_A();
-    }
-    pid_.track(target);
-    fading_ = true;
-  }
-  fade_weight_ = fading_ ? w : 0.0;
-  if (w <= 0.0) fading_ = false;
+  // rebase_pid() made the PID continue from the whole last command; the fade rebases it to
+  // its own part at the first call.
+  fade_.set_weight(weight, pid_, last_command_A_, params_.axes);
 }
 
 bool CompoundController::start_runout_calibration() noexcept {
@@ -330,9 +316,7 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   AxisArray u{};
   pid_.step(seen, position_ref_m, u);
   const AxisArray u_pid = u;
-  if (fading_ && !compensating_) {
-    for (std::size_t a = 0; a < n; ++a) u[a] += fade_weight_ * held_A_[a];
-  }
+  if (!compensating_) fade_.add_to(u, n);
 
   // The identification's test current rides on the PID's command (compensation is off).
   if (identifying()) {

@@ -68,6 +68,7 @@
 #include "control/axes.hpp"
 #include "control/compensation_control.hpp"
 #include "control/controller.hpp"
+#include "control/harmonic_fade.hpp"
 #include "control/notch_divergence_monitor.hpp"
 #include "control/pid.hpp"
 #include "control/pid_controller.hpp"
@@ -228,10 +229,7 @@ class CompoundController final : public Controller,
   bool fell_back_ = false;
   AxisArray last_command_A_{};
   AxisArray harmonic_A_{};  // the last command minus the PID's part of it
-  AxisArray held_A_{};      // harmonic_A_ at the hand-over, for the fade
-  bool fade_pending_ = false;
-  bool fading_ = false;
-  double fade_weight_ = 0.0;
+  HarmonicFade fade_;
   AxisArray target_A_{};
   double ff_omega_ = 0.0;  // the speed ff_inverse_ is for
   std::complex<double> ff_inverse_{1.0, 0.0};

@@ -50,15 +50,12 @@ void GeneralizedNotchController::reset() noexcept {
   runout_.reset();
   diverged_ = false;
   fell_back_ = false;
-  fade_pending_ = false;
-  fading_ = false;
+  fade_.clear();
   suspended_ = false;
   compensating_ = params_.compensating_at_start;
   last_command_A_.fill(0.0);
   injection_A_.fill(0.0);
-  fade_pending_ = false;
-  fading_ = false;
-  fade_weight_ = 0.0;
+  fade_.clear();
 }
 
 bool GeneralizedNotchController::enable_compensation() noexcept {
@@ -77,8 +74,7 @@ void GeneralizedNotchController::disable_compensation() noexcept {
   // The PID always saw the raw displacement: its state is current, only the injection leaves.
   if (compensating_ && !suspended_) {
     pid_.track(last_command_A_);
-    held_A_ = injection_A_;
-    fade_pending_ = true;
+    fade_.hold(injection_A_);
   }
   compensating_ = false;
   suspended_ = false;
@@ -87,20 +83,9 @@ void GeneralizedNotchController::disable_compensation() noexcept {
 }
 
 void GeneralizedNotchController::fade_compensation(double weight) noexcept {
-  const double w = std::isfinite(weight) ? std::clamp(weight, 0.0, 1.0) : 0.0;
-  if (fade_pending_ && !compensating_) {
-    fade_pending_ = false;
-    // disable_compensation() made the PID continue from the whole last command; it continues
-    // from its own part, and the held injection fades beside it.
-    AxisArray target{};
-    for (std::size_t a = 0; a < params_.axes; ++a) {
-      target[a] = last_command_A_[a] - held_A_[a] - pid_.axis(a).derivative_A();
-    }
-    pid_.track(target);
-    fading_ = true;
-  }
-  fade_weight_ = fading_ ? w : 0.0;
-  if (w <= 0.0) fading_ = false;
+  // disable_compensation() made the PID continue from the whole last command; the fade rebases
+  // it to its own part at the first call.
+  fade_.set_weight(weight, pid_, last_command_A_, params_.axes);
 }
 
 bool GeneralizedNotchController::start_runout_calibration() noexcept {
@@ -152,9 +137,7 @@ void GeneralizedNotchController::step(const Measurement& measurement,
   }
   AxisArray u{};
   pid_.step(seen, position_ref_m, u);
-  if (fading_ && !compensating_) {
-    for (std::size_t a = 0; a < n; ++a) u[a] += fade_weight_ * held_A_[a];
-  }
+  if (!compensating_) fade_.add_to(u, n);
 
   if (active) {
     // The true displacement as far as it is known: sensed minus the calibrated runout.

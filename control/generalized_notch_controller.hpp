@@ -35,6 +35,7 @@
 #include "control/controller.hpp"
 #include "control/generalized_notch.hpp"
 #include "control/generalized_notch_design.hpp"
+#include "control/harmonic_fade.hpp"
 #include "control/pid.hpp"
 #include "control/pid_controller.hpp"
 #include "control/runout_calibration.hpp"
@@ -108,10 +109,7 @@ class GeneralizedNotchController final : public Controller, public CompensationC
   bool fell_back_ = false;
   AxisArray last_command_A_{};
   AxisArray injection_A_{};  // the GNF's output of the last compensating period
-  AxisArray held_A_{};       // injection_A_ at the hand-over, for the fade
-  bool fade_pending_ = false;
-  bool fading_ = false;
-  double fade_weight_ = 0.0;
+  HarmonicFade fade_;
 };
 
 }  // namespace ambd::control
