@@ -66,9 +66,16 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   // A name of this process and call: two writers of one path (two daemons started on one
   // state directory, say) each rename a whole file of their own, never one they both wrote.
   static std::atomic<std::uint64_t> serial{0};
-  const std::filesystem::path tmp =
-      dir / ("." + path.filename().string() + "." + std::to_string(::getpid()) + "." +
-             std::to_string(serial.fetch_add(1)) + ".tmp");
+  // Appended piece by piece: g++ 12 at -O3 warns (-Wrestrict, a false positive) on
+  // "literal" + std::string&&.
+  std::string name = ".";
+  name += path.filename().string();
+  name += '.';
+  name += std::to_string(::getpid());
+  name += '.';
+  name += std::to_string(serial.fetch_add(1));
+  name += ".tmp";
+  const std::filesystem::path tmp = dir / name;
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (fd.get() < 0) fail("open", tmp);
   write_all(fd.get(), content, tmp);

@@ -8,3 +8,9 @@ scripts/setup-deps.sh
 cmake --preset "$preset"
 cmake --build --preset "$preset"
 ctest --preset "$preset"
+if [ "$preset" = ci ]; then
+  # The README's first command builds the daemon with the release preset (-O3, where g++ 12
+  # warns differently, -Werror): it must build too.
+  cmake --preset release >/dev/null
+  cmake --build --preset release --target ambd
+fi
