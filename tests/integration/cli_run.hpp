@@ -43,6 +43,14 @@ inline std::filesystem::path scratch_path(const std::string& dir, const std::str
   return d / name;
 }
 
+/// An empty directory in this process's scratch directory (emptied if a run left it).
+inline std::filesystem::path fresh_scratch_dir(const std::string& dir, const std::string& name) {
+  const std::filesystem::path d = scratch_path(dir, name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
 inline nlohmann::json read_json_file(const std::filesystem::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);

@@ -20,10 +20,7 @@ namespace fs = std::filesystem;
 using ambd::test::run_ambd;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = ambd::test::scratch_path("ambd_records_cli", name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return ambd::test::fresh_scratch_dir("ambd_records_cli", name);
 }
 
 std::vector<nlohmann::json> event_lines(const fs::path& p) {

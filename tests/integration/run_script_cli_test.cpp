@@ -21,10 +21,7 @@ using ambd::test::repo_path;
 using ambd::test::run_ambd;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = ambd::test::scratch_path("ambd_run_script_cli", name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return ambd::test::fresh_scratch_dir("ambd_run_script_cli", name);
 }
 
 std::vector<nlohmann::json> transitions(const fs::path& log) {
