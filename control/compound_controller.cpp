@@ -31,6 +31,12 @@ const CompoundControllerParams& checked(const CompoundControllerParams& p) {
   if (!(std::isfinite(p.mass_kg) && p.mass_kg >= 0.0)) {
     throw std::invalid_argument("CompoundController: mass_kg must be finite and >= 0");
   }
+  if (p.modal_notch && p.axes != 4) {
+    throw std::invalid_argument("CompoundController: modal_notch needs 4 axes (two planes)");
+  }
+  if (!std::isfinite(p.conical_theta_rad)) {
+    throw std::invalid_argument("CompoundController: conical_theta_rad must be finite");
+  }
   if (!std::isfinite(p.bearing_mix_own) || !std::isfinite(p.bearing_mix_other)) {
     throw std::invalid_argument("CompoundController: bearing mix must be finite");
   }
@@ -63,6 +69,7 @@ CompoundController::CompoundController(const CompoundControllerParams& params)
       estimator_(params.calibration, table_) {
   if (params.mass_kg > 0.0) identifier_.emplace(params.dt_s, params.mass_kg);
   if (!pid_.set_bias(params.bias_A)) throw std::invalid_argument("CompoundController: bias_A");
+  if (params.modal_notch) (void)notches_[1].set_theta(params.conical_theta_rad);
   rc_delay_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_delay_s / params.dt_s));
   rc_ramp_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_ramp_s / params.dt_s));
   reset();
@@ -176,10 +183,21 @@ bool CompoundController::load_runout_table(const RunoutTable& table) noexcept {
 
 bool CompoundController::set_notch_theta(double theta_rad) noexcept {
   if (!std::isfinite(theta_rad)) return false;
-  bool ok = true;
-  for (AdaptiveNotch& n : notches_) ok = n.set_theta(theta_rad) && ok;
+  if (params_.modal_notch) {
+    if (!notches_[0].set_theta(theta_rad)) return false;
+  } else {
+    for (AdaptiveNotch& n : notches_) {
+      if (!n.set_theta(theta_rad)) return false;
+    }
+  }
   params_.notch.theta_rad = theta_rad;
-  return ok;
+  return true;
+}
+
+bool CompoundController::set_conical_notch_theta(double theta_rad) noexcept {
+  if (!params_.modal_notch || !notches_[1].set_theta(theta_rad)) return false;
+  params_.conical_theta_rad = theta_rad;
+  return true;
 }
 
 bool CompoundController::set_forgetting(double forgetting) noexcept {
@@ -301,7 +319,25 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   }
 
   AxisArray x_hat{};
-  if (active && parts.anf) {
+  if (active && parts.anf && params_.modal_notch) {
+    // Modal coordinates of the two sensor planes: translation (A + B) / 2, tilt (A - B) / 2.
+    std::array<std::array<double, 2>, 2> modal_e{};  // [mode][x, y]
+    std::array<std::array<double, 2>, 2> modal_x{};
+    for (std::size_t mode = 0; mode < 2; ++mode) {
+      const double sign = mode == 0 ? 1.0 : -1.0;
+      const AdaptiveNotchOutput o =
+          notches_[mode].step(0.5 * (d[0] + sign * d[2]), 0.5 * (d[1] + sign * d[3]), omega);
+      modal_e[mode] = {o.e1, o.e2};
+      modal_x[mode] = {o.x1, o.x2};
+      (void)monitors_[mode].update(notches_[mode].rotor_frame_estimate());
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+      d[k] = modal_e[0][k] + modal_e[1][k];
+      d[k + 2] = modal_e[0][k] - modal_e[1][k];
+      x_hat[k] = modal_x[0][k] + modal_x[1][k];
+      x_hat[k + 2] = modal_x[0][k] - modal_x[1][k];
+    }
+  } else if (active && parts.anf) {
     for (std::size_t p = 0; p < planes(); ++p) {
       const std::size_t ax = 2 * p;
       const AdaptiveNotchOutput o = notches_[p].step(d[ax], d[ax + 1], omega);

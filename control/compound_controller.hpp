@@ -36,6 +36,16 @@
 // bearings at +-l_m on a rigid rotor, x_bearing = a x_own + b x_other with a = (1 + l_m/l_s)/2,
 // b = (1 - l_m/l_s)/2 (set bearing_mix_own / bearing_mix_other; 1 / 0 for collocated or 2 axes).
 //
+// Modal notch (modal_notch, 4 axes): a rigid rotor has two 1x loops per direction, the
+// translational mode (both planes in phase) and the conical mode (in antiphase, with the
+// gyroscopic coupling), and their S1 differ in phase, so one notch phase for both planes must
+// lie where both are stable (model C: 20 deg wide at 200 Hz). With modal_notch the two notches
+// run on the sensor planes' modal coordinates instead, translation (d_A + d_B) / 2 and tilt
+// (d_A - d_B) / 2, each with its own phase (notch.theta_rad, conical_theta_rad), and their
+// outputs are mapped back (e_A = e_t + e_c, e_B = e_t - e_c; the same for the estimate). For a
+// mirror-symmetric rotor the modes are the loop's eigen-coordinates, so each phase only has to
+// suit its own mode; with equal phases it is the per-plane notch exactly (linearity).
+//
 // The 1x model twice (REPORT.md A5, A6.4): the notch (pure integrator at 1x) and the RC's
 // memory (1x internal model) both act at 1x; with an undamped RC memory no notch phase is stable
 // below ~95 Hz for paper A's loop. The RC's forgetting factor a_f < 1 is what this controller
@@ -102,7 +112,11 @@ struct CompoundControllerParams {
   bool gcm_feedforward = false;
   double amplifier_bandwidth_rad_s = 0.0;  ///< nominal amplifier lag 1/(s/w + 1); 0 = none
   double current_loop_delay_s = 1.5e-4;    ///< nominal delay u -> i (computation + ZOH/2)
-  double bearing_mix_own = 1.0;            ///< see the header comment (4 axes)
+  /// 4 axes: the notches run on the rotor's modes instead of the bearing planes (see the
+  /// header comment); their phases are notch.theta_rad (translational) and conical_theta_rad.
+  bool modal_notch = false;
+  double conical_theta_rad = 0.0;
+  double bearing_mix_own = 1.0;  ///< see the header comment (4 axes)
   double bearing_mix_other = 0.0;
   std::vector<int> runout_orders{1};  ///< orders calibrated and subtracted (construction only)
   RunoutEstimatorParams calibration;
@@ -155,6 +169,9 @@ class CompoundController final : public Controller,
   /// Real-time safe: installs a stored table (same axes and orders). False otherwise.
   bool load_runout_table(const RunoutTable& table) noexcept;
   bool set_notch_theta(double theta_rad) noexcept override;
+  /// Real-time safe: the conical notch's phase (modal_notch only); false otherwise or if not
+  /// finite. set_notch_theta sets the translational one.
+  bool set_conical_notch_theta(double theta_rad) noexcept;
   /// Real-time safe: the RC's forgetting factor on every axis; false if outside [0, 1).
   bool set_forgetting(double forgetting) noexcept;
   [[nodiscard]] CompensationStatus compensation_status() const noexcept override;

@@ -176,6 +176,11 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
   if (auto notch = section.optional_object("notch")) {
     p.notch.eps_rad_s = notch->number("eps_rad_s", p.notch.eps_rad_s, kNonNegative);
     p.notch.theta_rad = notch->number("theta_deg", Range{-360.0, 360.0}) * kDegToRad;
+    p.modal_notch = notch->choice("coordinates", {"planes", "modal"}, "planes") == "modal";
+    if (p.modal_notch) {
+      if (p.axes != 4) notch->fail("coordinates", "modal needs 4 axes (two bearing planes)");
+      p.conical_theta_rad = notch->number("conical_theta_deg", Range{-360.0, 360.0}) * kDegToRad;
+    }
     check_part(*notch, control::adaptive_notch_problem(p.notch));
     notch->finish();
   } else if (p.parts.anf) {

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -106,6 +107,44 @@ TEST(ModelCCompoundCli, ConicalModeExcitedByACoupleUnbalanceConverges) {
   expect_converged(rep);
   // It did tilt the rotor: planes A and B differ under PID.
   EXPECT_GT(std::abs(level(rep, "pid", "f_xA", "1") - level(rep, "pid", "f_xB", "1")), 0.1);
+}
+
+/// The scenario with the controller's notch settings replaced.
+nlohmann::json with_notch(nlohmann::json s, const nlohmann::json& notch, const std::string& tag) {
+  nlohmann::json c = ambd::test::read_json_file(s.at("controller").get<std::string>());
+  c["notch"] = notch;
+  const fs::path cp = temp_path(tag + "_controller.json");
+  ambd::test::write_json_file(cp, c);
+  s["controller"] = cp.string();
+  s["name"] = tag;
+  return s;
+}
+
+// The modal notch (compound_controller.hpp): with the conical mode excited, each mode's phase
+// has room on its own, 60 deg either side of the shipped -100 / 30 deg with the other at its
+// centre, while one phase for both planes at the translational centre lets the conical 1x loop
+// diverge and the controller fall back to PID.
+TEST(ModelCCompoundCli, ModalNotchGivesEachModeItsOwnPhaseRoom) {
+  const nlohmann::json base = scenario("exact", 1e-7, "mc_modal");
+  for (const auto& [theta, conical] :
+       {std::pair{-160, 30}, std::pair{-40, 30}, std::pair{-100, -30}, std::pair{-100, 90}}) {
+    const std::string tag =
+        "mc_modal_" + std::to_string(-theta) + "_" + std::to_string(conical + 100);
+    SCOPED_TRACE(tag);
+    expect_converged(simulate(with_notch(base,
+                                         {{"eps_rad_s", 200},
+                                          {"coordinates", "modal"},
+                                          {"theta_deg", theta},
+                                          {"conical_theta_deg", conical}},
+                                         tag)));
+  }
+  const nlohmann::json planes =
+      simulate(with_notch(base, {{"eps_rad_s", 200}, {"theta_deg", -100}}, "mc_planes_minus100"));
+  bool fell_back = false;
+  for (const auto& e : planes.at("events")) {
+    fell_back = fell_back || e.at("type").get<std::string>() == "fallback_to_pid";
+  }
+  EXPECT_TRUE(fell_back);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 // period allocates nothing.
 #include "control/compound_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -245,12 +246,91 @@ TEST(CompoundController, NothingNonFiniteLeaves) {
   }
 }
 
-TEST(CompoundController, FourAxesStepAllocatesNothing) {
+CompoundControllerParams model_c_compound() {
   CompoundControllerParams p = paper_a_compound();
   p.axes = 4;
   p.bearing_mix_own = 0.5 * (1.0 + 0.123 / 0.168);
   p.bearing_mix_other = 0.5 * (1.0 - 0.123 / 0.168);
+  return p;
+}
+
+// Runs a four-axis controller open loop on displacements made of a translational whirl (both
+// planes in phase) and a conical one (in antiphase); returns every command of axis xA.
+std::vector<double> four_axis_commands(CompoundController& c, double translational_m,
+                                       double conical_m) {
+  Measurement m;
+  m.speed_hz = 200.0;
+  AxisArray out{};
+  std::vector<double> commands;
+  EXPECT_TRUE(c.enable_compensation());
+  for (int k = 0; k < 3000; ++k) {
+    const double phase = 2.0 * kPi * m.speed_hz * k * kTs;
+    m.angle_rad = std::fmod(phase, 2.0 * kPi);
+    const double tx = translational_m * std::cos(phase), ty = translational_m * std::sin(phase);
+    const double cx = conical_m * std::cos(phase + 1.0), cy = conical_m * std::sin(phase + 1.0);
+    m.displacement_m = {tx + cx, ty + cy, tx - cx, ty - cy};
+    for (std::size_t a = 0; a < 4; ++a) m.current_A[a] = 0.3 * m.displacement_m[a] / 1e-6;
+    c.step(m, AxisArray{}, out);
+    commands.push_back(out[0]);
+  }
+  return commands;
+}
+
+double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::abs(a[k] - b[k]));
+  return worst;
+}
+
+// The modal notch is a change of coordinates: with the conical phase equal to the translational
+// one it is the per-plane notch exactly (the notch is linear), and the conical phase acts on the
+// antiphase (tilt) part of the motion only.
+TEST(CompoundController, ModalNotchWithOnePhaseIsThePlaneNotch) {
+  CompoundControllerParams planes = model_c_compound();
+  CompoundControllerParams modal = planes;
+  modal.modal_notch = true;
+  modal.conical_theta_rad = planes.notch.theta_rad;
+  CompoundController a(planes), b(modal);
+  const std::vector<double> ua = four_axis_commands(a, 1e-6, 0.4e-6);
+  const std::vector<double> ub = four_axis_commands(b, 1e-6, 0.4e-6);
+  EXPECT_LT(max_difference(ua, ub), 1e-9);
+  EXPECT_GT(std::abs(ua.back()), 1e-3);
+}
+
+TEST(CompoundController, ConicalNotchPhaseActsOnTheTiltOnly) {
+  CompoundControllerParams modal = model_c_compound();
+  modal.modal_notch = true;
+  modal.conical_theta_rad = modal.notch.theta_rad;
+  CompoundControllerParams turned = modal;
+  turned.conical_theta_rad = modal.notch.theta_rad + 1.5;
+  {
+    CompoundController a(modal), b(turned);
+    EXPECT_LT(max_difference(four_axis_commands(a, 1e-6, 0.0), four_axis_commands(b, 1e-6, 0.0)),
+              1e-12);
+  }
+  CompoundController a(modal), b(turned);
+  EXPECT_GT(
+      max_difference(four_axis_commands(a, 1e-6, 0.4e-6), four_axis_commands(b, 1e-6, 0.4e-6)),
+      1e-3);
+  CompoundController c(turned);
+  EXPECT_TRUE(c.set_conical_notch_theta(modal.notch.theta_rad));
+  EXPECT_FALSE(c.set_conical_notch_theta(std::nan("")));
+  CompoundController planes(model_c_compound());
+  EXPECT_FALSE(planes.set_conical_notch_theta(0.0));
+}
+
+TEST(CompoundController, ModalNotchNeedsTwoPlanes) {
+  CompoundControllerParams p = paper_a_compound();
+  p.modal_notch = true;
+  EXPECT_THROW(CompoundController{p}, std::invalid_argument);
+}
+
+class FourAxes : public ::testing::TestWithParam<bool> {};
+
+TEST_P(FourAxes, StepAllocatesNothing) {
+  CompoundControllerParams p = model_c_compound();
   p.runout_orders = {1, 3, 5};
+  p.modal_notch = GetParam();
   CompoundController c(p);
   Measurement m;
   m.speed_hz = 230.0;
@@ -274,11 +354,17 @@ TEST(CompoundController, FourAxesStepAllocatesNothing) {
   ASSERT_TRUE(c.enable_compensation());
   run(60000, 20000);
   (void)c.set_notch_theta(0.1);
+  (void)c.set_conical_notch_theta(0.2);
   (void)c.set_forgetting(0.999);
   c.drop_to_pid();
   run(20000, 80000);
   EXPECT_EQ(counter.allocations(), 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(CompoundController, FourAxes, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& param) {
+                           return param.param ? "Modal" : "Planes";
+                         });
 
 }  // namespace
 }  // namespace ambd::control

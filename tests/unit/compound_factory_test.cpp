@@ -78,6 +78,9 @@ TEST(CompoundFactory, ModelCFileMovesTheEstimateToTheBearingPlanes) {
   // x_bearing = (1 + l_m/l_s)/2 x_own + (1 - l_m/l_s)/2 x_other, l_m 0.123, l_s 0.168.
   EXPECT_NEAR(cc->params().bearing_mix_own, 0.5 * (1.0 + 0.123 / 0.168), 1e-12);
   EXPECT_NEAR(cc->params().bearing_mix_other, 0.5 * (1.0 - 0.123 / 0.168), 1e-12);
+  EXPECT_TRUE(cc->params().modal_notch);
+  EXPECT_NEAR(cc->params().notch.theta_rad, -100.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(cc->params().conical_theta_rad, 30.0 * std::numbers::pi / 180.0, 1e-12);
   EXPECT_NE(error_of(compound(R"(, "design_plant": {"k_x_N_m": 1, "k_i_N_A": 1, "l_m_m": 0.1,
                                 "l_s_m": 0.2})")),
             "");
@@ -96,6 +99,11 @@ TEST(CompoundFactory, RejectsInconsistentOrUnknownSettings) {
                                R"(, "design_plant": {"k_x_N_m": 2.8e6, "k_i_N_A": 416}})";
   EXPECT_NE(error_of(no_notch).find("/notch"), std::string::npos);
   EXPECT_NE(error_of(compound(""), 3).find("2 or 4 axes"), std::string::npos);
+  const std::string modal = R"({"kind": "compound", )" + kPid +
+                            R"(, "design_plant": {"k_x_N_m": 2.8e6, "k_i_N_A": 416},
+      "notch": {"theta_deg": -55, "coordinates": "modal", "conical_theta_deg": 30}})";
+  EXPECT_NE(error_of(modal).find("modal needs 4 axes"), std::string::npos);
+  EXPECT_EQ(error_of(modal, 4), "");
 }
 
 TEST(CompoundFactory, LoadsAStoredRunoutTable) {
