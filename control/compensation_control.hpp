@@ -53,6 +53,12 @@ class CompensationControl {
   /// New notch phase on every bearing plane, the notch's convention (adaptive_notch.hpp).
   /// Bumpless. False (nothing changed) if not finite.
   virtual bool set_notch_theta(double theta_rad) noexcept = 0;
+  /// Whether the notch runs on the rotor's modes with a conical phase of its own (a modal
+  /// notch, compound_controller.hpp); set_notch_theta then sets the translational phase.
+  [[nodiscard]] virtual bool has_conical_notch() const noexcept { return false; }
+  /// New conical notch phase. Bumpless. False (nothing changed) without a modal notch or if
+  /// not finite.
+  virtual bool set_conical_notch_theta(double /*theta_rad*/) noexcept { return false; }
 
   [[nodiscard]] virtual CompensationStatus compensation_status() const noexcept = 0;
 };

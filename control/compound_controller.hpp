@@ -169,9 +169,10 @@ class CompoundController final : public Controller,
   /// Real-time safe: installs a stored table (same axes and orders). False otherwise.
   bool load_runout_table(const RunoutTable& table) noexcept;
   bool set_notch_theta(double theta_rad) noexcept override;
+  [[nodiscard]] bool has_conical_notch() const noexcept override { return params_.modal_notch; }
   /// Real-time safe: the conical notch's phase (modal_notch only); false otherwise or if not
   /// finite. set_notch_theta sets the translational one.
-  bool set_conical_notch_theta(double theta_rad) noexcept;
+  bool set_conical_notch_theta(double theta_rad) noexcept override;
   /// Real-time safe: the RC's forgetting factor on every axis; false if outside [0, 1).
   bool set_forgetting(double forgetting) noexcept;
   [[nodiscard]] CompensationStatus compensation_status() const noexcept override;

@@ -67,6 +67,18 @@ RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor
       axes_ > control::kMaxAxes) {
     throw std::invalid_argument("rt loop: the rig, controller and supervisor axes disagree");
   }
+  // A modal notch's conical phase must follow the speed as its translational one does.
+  const supervisor::ThetaSchedule& schedule = supervisor.schedule();
+  const bool modal = compensation_ != nullptr && compensation_->has_conical_notch();
+  if (schedule.has_conical() && !modal) {
+    throw std::invalid_argument(
+        "rt loop: the theta schedule has conical phases but the controller has no modal notch");
+  }
+  if (modal && !schedule.empty() && !schedule.has_conical()) {
+    throw std::invalid_argument(
+        "rt loop: the controller's modal notch needs a theta schedule with conical phases "
+        "(conical_theta_deg)");
+  }
 }
 
 bool RtLoop::sample_is_bad(const RigSample& s) noexcept {
@@ -99,6 +111,9 @@ void RtLoop::run_controller(const control::Measurement& m) noexcept {
     }
     if (d.mode == ControllerMode::kCompensating && d.theta_scheduled) {
       (void)compensation_->set_notch_theta(d.theta_rad);
+    }
+    if (d.mode == ControllerMode::kCompensating && d.conical_theta_scheduled) {
+      (void)compensation_->set_conical_notch_theta(d.conical_theta_rad);
     }
     // The harmonic output fades out beside the PID after compensation ends.
     if (d.mode == ControllerMode::kPid) compensation_->fade_compensation(d.compensation_weight);

@@ -94,8 +94,9 @@ void optional_section(ObjectReader& parent, std::string_view key, SupervisorConf
 // The analysis a generated schedule records per point (ambd analyze --theta-schedule,
 // docs/stability.md): read strictly and checked, not used at run time. theta_deg must lie in
 // its stable interval; an interval is [from, to] with from < to, at most a turn wide.
-void read_schedule_analysis(ObjectReader& p, double theta_deg) {
-  auto interval = [&](const char* key, bool contains_theta) {
+void read_schedule_analysis(ObjectReader& p, const std::string& prefix, double theta_deg) {
+  auto interval = [&](const std::string& name, bool contains_theta) {
+    const std::string key = prefix + name;
     if (!p.has(key)) return;
     const ArrayReader a = p.array(key);
     if (a.size() != 2) a.fail_here("needs [from_deg, to_deg]");
@@ -104,12 +105,12 @@ void read_schedule_analysis(ObjectReader& p, double theta_deg) {
     if (!(from < to && to - from <= 360.0))
       a.fail_here("needs from_deg < to_deg, at most 360 apart");
     if (contains_theta && std::isfinite(theta_deg) && !(theta_deg >= from && theta_deg <= to)) {
-      a.fail_here("theta_deg lies outside its stable interval");
+      a.fail_here(prefix + "theta_deg lies outside its stable interval");
     }
   };
   interval("stable_deg", true);
   interval("first_order_deg", false);
-  if (p.has("margin_deg")) (void)p.number("margin_deg", Range{0.0, 180.0});
+  if (p.has(prefix + "margin_deg")) (void)p.number(prefix + "margin_deg", Range{0.0, 180.0});
 }
 
 }  // namespace
@@ -125,7 +126,13 @@ std::vector<supervisor::SchedulePoint> read_theta_schedule(const ArrayReader& po
     s.theta_rad =
         deg ? p.number("theta_deg", Range{-720.0, 720.0}) * std::numbers::pi / 180.0
             : p.number("theta_rad", Range{-4.0 * std::numbers::pi, 4.0 * std::numbers::pi});
-    read_schedule_analysis(p, deg ? s.theta_rad * 180.0 / std::numbers::pi : NAN);
+    read_schedule_analysis(p, "", deg ? s.theta_rad * 180.0 / std::numbers::pi : NAN);
+    s.has_conical = p.has("conical_theta_deg");
+    if (s.has_conical) {
+      const double conical_deg = p.number("conical_theta_deg", Range{-720.0, 720.0});
+      s.conical_theta_rad = conical_deg * std::numbers::pi / 180.0;
+      read_schedule_analysis(p, "conical_", conical_deg);
+    }
     p.finish();
     out.push_back(s);
   }

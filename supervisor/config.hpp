@@ -14,7 +14,10 @@ namespace ambd::supervisor {
 /// One point of the theta schedule: the notch phase to use at a measured speed.
 struct SchedulePoint {
   double speed_hz = 0.0;
-  double theta_rad = 0.0;
+  double theta_rad = 0.0;  ///< the notch phase (a modal notch's translational one)
+  /// A modal notch's conical phase (compound_controller.hpp); every point has one or none.
+  bool has_conical = false;
+  double conical_theta_rad = 0.0;
 };
 
 struct LevitationConfig {

@@ -75,7 +75,10 @@ Supervisor::Assessment Supervisor::assess(const SupervisorInputs& in) const noex
     a.max_fraction = radius_m / config_.min_clearance_m;
   }
   a.speed_valid = in.speed_valid && std::isfinite(m.speed_hz);
-  if (a.speed_valid) a.theta_rad = schedule_.theta_at(m.speed_hz);
+  if (a.speed_valid) {
+    a.theta_rad = schedule_.theta_at(m.speed_hz);
+    a.conical_theta_rad = schedule_.conical_theta_at(m.speed_hz);
+  }
   return a;
 }
 
@@ -472,6 +475,9 @@ void Supervisor::write_outputs(double now, const Assessment& a, Decision& d) noe
   if (a.theta_rad) theta_held_rad_ = *a.theta_rad;
   d.theta_rad = theta_held_rad_;
   d.theta_scheduled = a.theta_rad.has_value();
+  if (a.conical_theta_rad) conical_theta_held_rad_ = *a.conical_theta_rad;
+  d.conical_theta_rad = conical_theta_held_rad_;
+  d.conical_theta_scheduled = a.conical_theta_rad.has_value();
 
   speed_setpoint_hz_ =
       slew(speed_setpoint_hz_, speed_target_hz_, config_.speed.max_accel_hz_per_s, dt_s_);

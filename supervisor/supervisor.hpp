@@ -87,8 +87,11 @@ struct Decision {
   control::AxisArray position_ref_m{};  ///< the levitation / landing ramp, else the centre
   double theta_rad = 0.0;               ///< scheduled notch phase; held when outside the schedule
   bool theta_scheduled = false;         ///< the measured speed is valid and inside the schedule
-  double speed_setpoint_hz = 0.0;       ///< for the drive, after the acceleration limit
-  double displacement_fraction = 0.0;   ///< the zones' peak radial displacement / clearance
+  /// The same for a modal notch's conical phase (a schedule with conical phases only).
+  double conical_theta_rad = 0.0;
+  bool conical_theta_scheduled = false;
+  double speed_setpoint_hz = 0.0;      ///< for the drive, after the acceleration limit
+  double displacement_fraction = 0.0;  ///< the zones' peak radial displacement / clearance
   control::IsoZone zone = control::IsoZone::kA;  ///< judged while levitated (any mode), else A
   std::uint32_t alarms = 0;                      ///< bit(Alarm) of each active alarm
   Reason latched_trip = Reason::kNone;           ///< the trip that faulted (or is landing) us
@@ -125,6 +128,7 @@ class Supervisor {
     bool any_saturated = false;
     bool speed_valid = false;
     std::optional<double> theta_rad;  // the schedule at the measured speed
+    std::optional<double> conical_theta_rad;
   };
   // Which monitors run in a state (the sensor, saturation and overrun alarms always do).
   struct Watch {
@@ -188,6 +192,7 @@ class Supervisor {
   double fallback_since_s_ = 0.0;
   double weight_ = 0.0;
   double theta_held_rad_ = 0.0;
+  double conical_theta_held_rad_ = 0.0;
 
   double speed_target_hz_ = 0.0;
   double speed_setpoint_hz_ = 0.0;

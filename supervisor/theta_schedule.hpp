@@ -2,7 +2,8 @@
 // The notch phase theta as a function of the measured speed: a table interpolated linearly,
 // never extrapolated (outside the table the compensation is switched off). theta must follow
 // the speed because arg S1(j Omega) does (control/adaptive_notch.hpp: stable for
-// |arg S1 + theta| < 90 deg).
+// |arg S1 + theta| < 90 deg). A schedule for a modal notch (two bearing planes, one notch per
+// rotor mode) carries the conical mode's phase beside it, interpolated the same way.
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -15,7 +16,8 @@ namespace ambd::supervisor {
 
 /// Why the points cannot be a schedule, or an empty string: 0 points (no schedule) or 2 to
 /// kMaxPoints, finite, speeds strictly ascending, neighbouring thetas less than pi apart (the
-/// table is read unwrapped: interpolating across a 2 pi jump would sweep the whole circle).
+/// table is read unwrapped: interpolating across a 2 pi jump would sweep the whole circle);
+/// the conical phase on every point or on none, under the same rules.
 [[nodiscard]] std::string schedule_problem(std::span<const SchedulePoint> points);
 
 class ThetaSchedule {
@@ -28,6 +30,10 @@ class ThetaSchedule {
   /// Real-time safe: theta [rad] at speed_hz, or nothing outside [first, last] speed (and for a
   /// non-finite speed or an empty schedule).
   [[nodiscard]] std::optional<double> theta_at(double speed_hz) const noexcept;
+  /// Real-time safe: the conical phase [rad] at speed_hz, or nothing where theta_at() has
+  /// nothing and for a schedule without conical phases.
+  [[nodiscard]] std::optional<double> conical_theta_at(double speed_hz) const noexcept;
+  [[nodiscard]] bool has_conical() const noexcept { return size_ > 0 && points_[0].has_conical; }
   [[nodiscard]] bool covers(double speed_hz) const noexcept {
     return theta_at(speed_hz).has_value();
   }
@@ -35,6 +41,9 @@ class ThetaSchedule {
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
 
  private:
+  [[nodiscard]] std::optional<double> interpolate(double speed_hz,
+                                                  double SchedulePoint::*phase) const noexcept;
+
   std::array<SchedulePoint, kMaxPoints> points_{};
   std::size_t size_ = 0;
 };

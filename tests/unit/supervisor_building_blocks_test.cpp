@@ -102,6 +102,22 @@ TEST(SupervisorThetaSchedule, InterpolatesInsideAndRefusesOutside) {
   EXPECT_FALSE(ThetaSchedule(std::vector<SchedulePoint>{}).theta_at(100.0).has_value());
 }
 
+TEST(SupervisorThetaSchedule, ConicalPhasesInterpolateBesideTheta) {
+  const std::vector<SchedulePoint> pts = {{50.0, -2.0, true, 0.5}, {150.0, -1.0, true, 1.5}};
+  const ThetaSchedule s(pts);
+  EXPECT_TRUE(s.has_conical());
+  EXPECT_DOUBLE_EQ(*s.theta_at(100.0), -1.5);
+  EXPECT_DOUBLE_EQ(*s.conical_theta_at(100.0), 1.0);
+  EXPECT_DOUBLE_EQ(*s.conical_theta_at(150.0), 1.5);
+  EXPECT_FALSE(s.conical_theta_at(150.001).has_value());
+  EXPECT_FALSE(s.conical_theta_at(std::nan("")).has_value());
+  // A schedule without conical phases has none anywhere.
+  const ThetaSchedule plain(std::vector<SchedulePoint>{{50.0, -2.0}, {150.0, -1.0}});
+  EXPECT_FALSE(plain.has_conical());
+  EXPECT_TRUE(plain.theta_at(100.0).has_value());
+  EXPECT_FALSE(plain.conical_theta_at(100.0).has_value());
+}
+
 TEST(SupervisorThetaSchedule, RejectsTablesThatCannotBeInterpolated) {
   using V = std::vector<SchedulePoint>;
   EXPECT_EQ(schedule_problem(V{}), "");
@@ -112,6 +128,14 @@ TEST(SupervisorThetaSchedule, RejectsTablesThatCannotBeInterpolated) {
   EXPECT_NE(schedule_problem(V{{50.0, std::nan("")}, {100.0, 0.0}}).find("finite"),
             std::string::npos);
   EXPECT_NE(schedule_problem(V(ThetaSchedule::kMaxPoints + 1)), "");
+  EXPECT_NE(schedule_problem(V{{50.0, 0.0, true, 0.0}, {100.0, 0.0}}).find("every point"),
+            std::string::npos);
+  EXPECT_NE(schedule_problem(V{{50.0, 0.0, true, 3.0}, {100.0, 0.0, true, -3.0}})
+                .find("conical theta jumps"),
+            std::string::npos);
+  EXPECT_NE(
+      schedule_problem(V{{50.0, 0.0, true, std::nan("")}, {100.0, 0.0, true, 0.0}}).find("finite"),
+      std::string::npos);
   EXPECT_THROW(ThetaSchedule(V{{1.0, 0.0}}), std::invalid_argument);
 }
 

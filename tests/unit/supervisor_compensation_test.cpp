@@ -31,6 +31,26 @@ TEST(SupervisorCompensation, ThetaIsInterpolatedFromTheScheduleAtTheMeasuredSpee
   }
 }
 
+TEST(SupervisorCompensation, AModalScheduleGivesTheConicalPhaseBesideTheta) {
+  SupervisorConfig c = test_config();
+  c.compensation.theta_schedule = {{kScheduleLowHz, -1.0, true, 0.2},
+                                   {kScheduleHighHz, 0.5, true, 0.8}};
+  Bench b(c);
+  ASSERT_NO_FATAL_FAILURE(b.compensate(kScheduleLowHz));
+  b.spin(200.0);
+  Decision d = b.step();
+  EXPECT_TRUE(d.conical_theta_scheduled);
+  EXPECT_NEAR(d.theta_rad, -0.25, 1e-12);
+  EXPECT_NEAR(d.conical_theta_rad, 0.5, 1e-12);
+  // Without conical phases in the schedule there is nothing to schedule.
+  Bench plain;
+  ASSERT_NO_FATAL_FAILURE(plain.compensate(kScheduleLowHz));
+  plain.spin(200.0);
+  d = plain.step();
+  EXPECT_TRUE(d.theta_scheduled);
+  EXPECT_FALSE(d.conical_theta_scheduled);
+}
+
 TEST(SupervisorCompensation, OutsideTheScheduleCompensationIsSwitchedOffNotExtrapolated) {
   for (double outside : {kScheduleHighHz + 1.0, kScheduleLowHz - 1.0}) {
     SCOPED_TRACE(outside);

@@ -173,14 +173,18 @@ TEST(SupervisorLevitation, ANonFiniteOrBackwardClockIsHeld) {
   in.command.reset();
   ASSERT_EQ(d.state, State::kLevitating);
   d = sup.update(1.1, in);
-  EXPECT_DOUBLE_EQ(d.position_ref_m[1], -kClearance_m * (1.0 - 0.1 / sup.config().levitation.ramp_s));
+  EXPECT_DOUBLE_EQ(d.position_ref_m[1],
+                   -kClearance_m * (1.0 - 0.1 / sup.config().levitation.ramp_s));
   for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(), 0.5, 1.05}) {
     d = sup.update(bad, in);
     EXPECT_EQ(d.t_s, 1.1) << bad;
-    EXPECT_DOUBLE_EQ(d.position_ref_m[1], -kClearance_m * (1.0 - 0.1 / sup.config().levitation.ramp_s)) << bad;
+    EXPECT_DOUBLE_EQ(d.position_ref_m[1],
+                     -kClearance_m * (1.0 - 0.1 / sup.config().levitation.ramp_s))
+        << bad;
   }
   d = sup.update(1.2, in);
-  EXPECT_DOUBLE_EQ(d.position_ref_m[1], -kClearance_m * (1.0 - 0.2 / sup.config().levitation.ramp_s));
+  EXPECT_DOUBLE_EQ(d.position_ref_m[1],
+                   -kClearance_m * (1.0 - 0.2 / sup.config().levitation.ramp_s));
 }
 
 }  // namespace

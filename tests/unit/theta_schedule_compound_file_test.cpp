@@ -49,6 +49,15 @@ TEST(ThetaScheduleCompoundFile, ReaderTakesTheAnalysisFields) {
           "first_order_deg": [-190, -10]},
          {"speed_hz": 200, "theta_deg": -60})");
   EXPECT_EQ(ok.size(), 2u);
+  EXPECT_FALSE(ok[0].has_conical);
+  // A modal notch's schedule: the conical phase with its own analysis fields.
+  const auto modal = parse(
+      R"({"speed_hz": 100, "theta_deg": -100, "conical_theta_deg": 40, "conical_margin_deg": 70,
+          "conical_stable_deg": [-30, 110], "conical_first_order_deg": [-40, 140]},
+         {"speed_hz": 200, "theta_deg": -60, "conical_theta_deg": 30})");
+  ASSERT_EQ(modal.size(), 2u);
+  EXPECT_TRUE(modal[1].has_conical);
+  EXPECT_NEAR(modal[0].conical_theta_rad, 40.0 / kRadToDeg, 1e-12);
 }
 
 TEST(ThetaScheduleCompoundFile, ReaderRefusesMalformedAnalysisFields) {
@@ -60,6 +69,9 @@ TEST(ThetaScheduleCompoundFile, ReaderRefusesMalformedAnalysisFields) {
       R"({"speed_hz": 100, "theta_deg": -100, "margin_deg": -1})",          // negative margin
       R"({"speed_hz": 100, "theta_deg": -100, "stable_deg": [-400, 0]})",   // over a turn
       R"({"speed_hz": 100, "theta_deg": -100, "stable_width": 30})",        // unknown key
+      R"({"speed_hz": 100, "theta_deg": -100, "conical_theta_deg": 0,
+          "conical_stable_deg": [10, 90]})",  // conical theta outside its interval
+      R"({"speed_hz": 100, "theta_deg": -100, "conical_margin_deg": 3})",  // no conical theta
   };
   for (const char* b : bad) {
     EXPECT_THROW((void)parse(std::string(b) + second), config::ConfigError) << b;
