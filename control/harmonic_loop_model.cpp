@@ -79,21 +79,43 @@ SampledAxisPlant sample_axis_plant(const plant::LinearModel& m, std::size_t axis
   }
   const StateSpace d = zoh(cont, ts_s);
   SampledAxisPlant p;
-  p.a = d.A;
-  p.b = d.B.col(0);
-  p.c_x = d.C.row(0);
-  p.c_i = d.C.row(1);
+  p.a = d.A.cast<cd>();
+  p.b = d.B.col(0).cast<cd>();
+  p.c_x = d.C.row(0).cast<cd>();
+  p.c_i = d.C.row(1).cast<cd>();
   p.ts_s = ts_s;
-  p.continuous.a = cont.A;
-  p.continuous.b = cont.B;
-  p.continuous.c = cont.C;
-  p.continuous.d = cont.D;
+  p.continuous.a = cont.A.cast<cd>();
+  p.continuous.b = cont.B.col(0).cast<cd>();
+  p.continuous.c_x = cont.C.row(0).cast<cd>();
+  p.continuous.c_i = cont.C.row(1).cast<cd>();
   for (Eigen::Index r = 0; r < k; ++r) {
     p.continuous.state_names.push_back(
         static_cast<std::size_t>(keep[r]) < m.state_names.size() ? m.state_names[keep[r]] : "");
   }
-  p.continuous.input_names = {"u [A]"};
-  p.continuous.output_names = {"x [m]", "i [A]"};
+  return p;
+}
+
+SampledAxisPlant sample_channel(const AxisChannel& ch, double ts_s) {
+  const Eigen::Index n = ch.a.rows();
+  if (ch.a.cols() != n || ch.b.size() != n || ch.c_x.size() != n || ch.c_i.size() != n) {
+    throw std::invalid_argument("sample_channel: sizes disagree");
+  }
+  // The real form of c' = (P + jQ) c + (b_r + j b_i) u on (Re c, Im c) with inputs (Re u, Im u).
+  StateSpace cont;
+  cont.A.resize(2 * n, 2 * n);
+  cont.A << ch.a.real(), -ch.a.imag(), ch.a.imag(), ch.a.real();
+  cont.B.resize(2 * n, 2);
+  cont.B << ch.b.real(), -ch.b.imag(), ch.b.imag(), ch.b.real();
+  cont.C = Eigen::MatrixXd::Zero(1, 2 * n);
+  cont.D = Eigen::MatrixXd::Zero(1, 2);
+  const StateSpace d = zoh(cont, ts_s);
+  SampledAxisPlant p;
+  p.a = d.A.topLeftCorner(n, n).cast<cd>() + cd(0.0, 1.0) * d.A.bottomLeftCorner(n, n).cast<cd>();
+  p.b = d.B.col(0).head(n).cast<cd>() + cd(0.0, 1.0) * d.B.col(0).tail(n).cast<cd>();
+  p.c_x = ch.c_x;
+  p.c_i = ch.c_i;
+  p.ts_s = ts_s;
+  p.continuous = ch;
   return p;
 }
 
@@ -102,10 +124,9 @@ void require_isotropic_plane(const plant::LinearModel& model, std::size_t first,
   const SampledAxisPlant b = sample_axis_plant(model, first + 1, ts_s);
   auto response = [](const SampledAxisPlant& p, double w) {
     const cd z = std::polar(1.0, w * p.ts_s);
-    const Eigen::MatrixXcd zi =
-        z * Eigen::MatrixXcd::Identity(p.a.rows(), p.a.cols()) - p.a.cast<cd>();
-    const Eigen::VectorXcd v = zi.partialPivLu().solve(p.b.cast<cd>());
-    return std::pair<cd, cd>((p.c_x.cast<cd>() * v)(0), (p.c_i.cast<cd>() * v)(0));
+    const Eigen::MatrixXcd zi = z * Eigen::MatrixXcd::Identity(p.a.rows(), p.a.cols()) - p.a;
+    const Eigen::VectorXcd v = zi.partialPivLu().solve(p.b);
+    return std::pair<cd, cd>((p.c_x * v)(0), (p.c_i * v)(0));
   };
   for (double w : {10.0, 300.0, 3000.0, 20000.0}) {
     const auto [xa, ia] = response(a, w);
@@ -227,8 +248,8 @@ void PlaneClosedLoop::step(const Eigen::VectorXcd& s, cd ext, Broken broken, cd 
   out = 0.0;
   const HarmonicDesign& d = design_;
   const Eigen::VectorXcd p = s.segment(i_plant_, n_plant_);
-  const cd x = (plant_.c_x.cast<cd>() * p)(0);
-  const cd i = (plant_.c_i.cast<cd>() * p)(0);
+  const cd x = (plant_.c_x * p)(0);
+  const cd i = (plant_.c_i * p)(0);
 
   cd e = x;
   cd x_hat = 0.0;
@@ -304,7 +325,7 @@ void PlaneClosedLoop::step(const Eigen::VectorXcd& s, cd ext, Broken broken, cd 
     for (int k = d.delay_samples - 1; k > 0; --k) next(i_delay_ + k) = s(i_delay_ + k - 1);
     next(i_delay_) = u;
   }
-  next.segment(i_plant_, n_plant_) = plant_.a.cast<cd>() * p + plant_.b.cast<cd>() * applied;
+  next.segment(i_plant_, n_plant_) = plant_.a * p + plant_.b * applied;
 }
 
 PlaneClosedLoop::Linear PlaneClosedLoop::linear(Broken broken, cd kap, double rc_gain) const {
@@ -372,9 +393,10 @@ std::complex<double> PlaneClosedLoop::memory_read_response(cd z) const {
   return r;
 }
 
-double spectral_radius(Eigen::MatrixXcd a) {
-  // Balancing (Parlett-Reinsch, powers of two): similar matrix, better-conditioned eigenvalues.
+Eigen::VectorXd balance(Eigen::MatrixXcd& a) {
+  // Parlett-Reinsch, powers of two: a similar matrix, better-conditioned eigenvalues.
   const Eigen::Index n = a.rows();
+  Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);
   for (int sweep = 0; sweep < 30; ++sweep) {
     bool done = true;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -398,10 +420,16 @@ double spectral_radius(Eigen::MatrixXcd a) {
         done = false;
         a.col(i) *= f;
         a.row(i) /= f;
+        scale(i) *= f;
       }
     }
     if (done) break;
   }
+  return scale;
+}
+
+double spectral_radius(Eigen::MatrixXcd a) {
+  (void)balance(a);
   const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(a, false);
   if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
   return es.eigenvalues().cwiseAbs().maxCoeff();

@@ -41,6 +41,7 @@
 // small-gain condition (31)/(32), checked over every frequency by harmonic_stability.hpp.
 #include <complex>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,16 +56,31 @@ namespace ambd::control {
 
 class CompoundController;
 
-/// One axis of a decoupled plant sampled by zero-order hold: held current reference u [A] ->
-/// sensed displacement x [m] and coil current i [A] (the current is the state the input drives).
-struct SampledAxisPlant {
-  Eigen::MatrixXd a;
-  Eigen::VectorXd b;
-  Eigen::RowVectorXd c_x;
-  Eigen::RowVectorXd c_i;
-  double ts_s = 0.0;
-  plant::LinearModel continuous;  ///< the same channel before sampling (reduced)
+/// The continuous channel of a SampledAxisPlant: x' = a x + b u, displacement c_x x, current
+/// c_i x. Complex: a plane channel written in c = x + j y (real for a single axis; complex for a
+/// rotor mode with gyroscopic coupling, control/modal_reduction.hpp).
+struct AxisChannel {
+  Eigen::MatrixXcd a;
+  Eigen::VectorXcd b;
+  Eigen::RowVectorXcd c_x;
+  Eigen::RowVectorXcd c_i;
+  std::vector<std::string> state_names;
 };
+
+/// One plane channel sampled by zero-order hold: held current reference u [A] -> sensed
+/// displacement x [m] and coil current i [A] (the current is the state the input drives), all
+/// complex signals c = x + j y of the plane (or of a rotor mode).
+struct SampledAxisPlant {
+  Eigen::MatrixXcd a;
+  Eigen::VectorXcd b;
+  Eigen::RowVectorXcd c_x;
+  Eigen::RowVectorXcd c_i;
+  double ts_s = 0.0;
+  AxisChannel continuous;  ///< the same channel before sampling (reduced)
+};
+
+/// ZOH of a complex channel (exact: through its real form [[P, -Q], [Q, P]]).
+[[nodiscard]] SampledAxisPlant sample_channel(const AxisChannel& channel, double ts_s);
 
 /// The channel of axis `axis` reduced to the states its input reaches (a decoupled plant's other
 /// axes drop out), sampled with ZOH. Throws std::invalid_argument if the axis is out of range,
@@ -189,6 +205,10 @@ class PlaneClosedLoop {
   Eigen::Index i_plant_ = 0, n_plant_ = 0, i_delay_ = 0, i_pid_ = 0, i_notch_ = -1, i_osc_ = -1,
                i_rc_in_ = -1, i_modes_ = -1, i_rc_out_ = -1;
 };
+
+/// Balances a in place (Parlett-Reinsch, powers of two): a <- S^-1 a S with S = diag(the
+/// returned scale factors).
+Eigen::VectorXd balance(Eigen::MatrixXcd& a);
 
 /// max |eigenvalue| of a complex matrix, balanced first (the loop's states mix metres and amperes).
 [[nodiscard]] double spectral_radius(Eigen::MatrixXcd a);

@@ -19,16 +19,14 @@ constexpr double kDeg = 180.0 / kPi;
 std::pair<cd, cd> plant_response(const SampledAxisPlant& p, const HarmonicDesign& d, double w,
                                  LoopReading reading) {
   const bool sampled = reading == LoopReading::kSampled;
-  const Eigen::MatrixXd& a = sampled ? p.a : p.continuous.a;
+  const Eigen::MatrixXcd& a = sampled ? p.a : p.continuous.a;
   const cd x = sampled ? std::polar(1.0, w * p.ts_s) : cd(0.0, w);
-  const Eigen::MatrixXcd xi = x * Eigen::MatrixXcd::Identity(a.rows(), a.cols()) - a.cast<cd>();
-  const Eigen::VectorXd br = sampled ? p.b : Eigen::VectorXd(p.continuous.b.col(0));
-  const Eigen::VectorXcd b = br.cast<cd>();
-  const Eigen::VectorXcd v = xi.partialPivLu().solve(b);
-  const Eigen::RowVectorXd cx = sampled ? p.c_x : Eigen::RowVectorXd(p.continuous.c.row(0));
-  const Eigen::RowVectorXd ci = sampled ? p.c_i : Eigen::RowVectorXd(p.continuous.c.row(1));
+  const Eigen::MatrixXcd xi = x * Eigen::MatrixXcd::Identity(a.rows(), a.cols()) - a;
+  const Eigen::VectorXcd v = xi.partialPivLu().solve(sampled ? p.b : p.continuous.b);
+  const Eigen::RowVectorXcd& cx = sampled ? p.c_x : p.continuous.c_x;
+  const Eigen::RowVectorXcd& ci = sampled ? p.c_i : p.continuous.c_i;
   const cd delay = sampled ? std::pow(std::polar(1.0, -w * p.ts_s), d.delay_samples) : cd(1.0);
-  return {(cx.cast<cd>() * v)(0) * delay, (ci.cast<cd>() * v)(0) * delay};
+  return {(cx * v)(0) * delay, (ci * v)(0) * delay};
 }
 
 cd pid_response(const HarmonicDesign& d, double w, LoopReading reading) {
@@ -72,6 +70,11 @@ cd sampled_compensator(const HarmonicDesign& d, double w, bool with_q) {
     h /= std::pow(q, d.rc_params.q_order);
   }
   return h;
+}
+
+bool complex_channel(const SampledAxisPlant& p) {
+  return p.a.imag().cwiseAbs().maxCoeff() > 0.0 || p.b.imag().cwiseAbs().maxCoeff() > 0.0 ||
+         p.c_x.imag().cwiseAbs().maxCoeff() > 0.0 || p.c_i.imag().cwiseAbs().maxCoeff() > 0.0;
 }
 
 double gamma_deg(cd x) {
@@ -134,8 +137,10 @@ RcCondition evaluate_rc_condition(const SampledAxisPlant& plant, const HarmonicD
   const double sg_bottom = o.speed_hz > 0.0 ? o.from_rad_s : bottom;
   const double ratio_phase = std::log(top / bottom) / (o.points - 1);
   const double ratio_sg = std::log(top / sg_bottom) / (o.points - 1);
-  for (int k = 0; k < o.points; ++k) {
-    const double w = bottom * std::exp(ratio_phase * k);
+  // A complex channel (a gyroscopic rotor mode) differs at -w from the conjugate of +w: both.
+  const int signs = complex_channel(plant) ? 2 : 1;
+  for (int k = 0; k < signs * o.points; ++k) {
+    const double w = (k < o.points ? 1.0 : -1.0) * bottom * std::exp(ratio_phase * (k % o.points));
     const cd x = rc_loop_unit_gain(plant, design, w, o.reading, o.with_q);
     const double g = gamma_deg(x);
     r.gamma_min_deg = std::min(r.gamma_min_deg, g);
@@ -156,10 +161,10 @@ RcCondition evaluate_rc_condition(const SampledAxisPlant& plant, const HarmonicD
     r.bound_small_gain = r.bound_pointwise;
     return r;
   }
-  for (int k = 0; k < o.points; ++k) {
-    const double w = sg_bottom * std::exp(ratio_sg * k);
+  for (int k = 0; k < signs * o.points; ++k) {
+    const double w = (k < o.points ? 1.0 : -1.0) * sg_bottom * std::exp(ratio_sg * (k % o.points));
     const cd x = rc_loop_unit_gain(plant, design, w, o.reading, o.with_q);
-    const double q = w / omega;
+    const double q = std::abs(w) / omega;
     const double c = q < 0.5 ? af * (1.0 - std::sin(kPi * q) / (kPi * q)) : af;
     // Largest K with |c + K x| <= 1: K^2 |x|^2 + 2 c K Re x + c^2 - 1 = 0.
     const double n = std::norm(x);
@@ -319,13 +324,22 @@ std::vector<ThetaStability> theta_schedule(const SampledAxisPlant& plant,
                                            const HarmonicDesign& design, double from_hz,
                                            double to_hz, double step_hz,
                                            const ThetaScanOptions& options) {
+  return theta_schedule([&plant](double) { return plant; }, design, from_hz, to_hz, step_hz,
+                        options);
+}
+
+std::vector<ThetaStability> theta_schedule(const PlantAtSpeed& plant_at,
+                                           const HarmonicDesign& design, double from_hz,
+                                           double to_hz, double step_hz,
+                                           const ThetaScanOptions& options) {
   if (!(from_hz > 0.0 && to_hz >= from_hz && step_hz > 0.0)) {
     throw std::invalid_argument("theta_schedule: need 0 < from_hz <= to_hz and step_hz > 0");
   }
   std::vector<ThetaStability> out;
   const int n = static_cast<int>(std::floor((to_hz - from_hz) / step_hz + 1e-9));
   for (int k = 0; k <= n; ++k) {
-    ThetaStability t = theta_stability(plant, design, from_hz + k * step_hz, options);
+    const double f = from_hz + k * step_hz;
+    ThetaStability t = theta_stability(plant_at(f), design, f, options);
     if (!out.empty()) {
       const double prev = out.back().theta_deg;
       t.theta_deg = prev + wrap_deg(t.theta_deg - prev);

@@ -28,6 +28,7 @@
 // they disagree with the eigenvalues (REPORT.md A5: 73 % agreement), so the schedule is taken
 // from the eigenvalues (theta_stability) with (36) beside it.
 #include <complex>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -64,7 +65,9 @@ struct RcConditionOptions {
   double speed_hz = 0.0;
 };
 
-/// Conditions (31) and (32) over frequency.
+/// Conditions (31) and (32) over frequency. For a complex channel (a rotor mode with gyroscopic
+/// coupling, modal_reduction.hpp) over -w as well (its response there is not the conjugate);
+/// worst_phase_rad_s and bound_small_gain_rad_s are then signed.
 struct RcCondition {
   double gamma_min_deg = 0.0;  ///< over the range, gamma in [0, 360)
   double gamma_max_deg = 0.0;
@@ -151,6 +154,16 @@ struct ThetaStability {
 /// theta_stability at from_hz, from_hz + step_hz, ... <= to_hz (+1e-9), with theta_deg
 /// unwrapped along the speeds (neighbours less than 180 deg apart, as the schedule needs).
 [[nodiscard]] std::vector<ThetaStability> theta_schedule(const SampledAxisPlant& plant,
+                                                         const HarmonicDesign& design,
+                                                         double from_hz, double to_hz,
+                                                         double step_hz,
+                                                         const ThetaScanOptions& options = {});
+
+/// A plant channel that depends on the rotor speed (a rotor mode with gyroscopic coupling).
+using PlantAtSpeed = std::function<SampledAxisPlant(double speed_hz)>;
+
+/// theta_schedule with the plant taken at each speed.
+[[nodiscard]] std::vector<ThetaStability> theta_schedule(const PlantAtSpeed& plant_at,
                                                          const HarmonicDesign& design,
                                                          double from_hz, double to_hz,
                                                          double step_hz,

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "control/compound_controller.hpp"
+#include "control/modal_reduction.hpp"
 #include "daemon/json_reader.hpp"
 #include "daemon/plant_factory.hpp"
 
@@ -37,6 +38,32 @@ nlohmann::json pair_deg(double a, double b) {
 
 }  // namespace
 
+namespace {
+
+// The linearisation at any speed from two: the gyroscopic terms are linear in it (checked at a
+// third speed), so the model need not keep the scenario's plant.
+control::PlantAtSpeed modal_plant_at(const plant::Linearisable& lin, control::RotorMode mode,
+                                     double ts_s) {
+  const plant::LinearModel rest = lin.linearised(0.0);
+  const plant::LinearModel at100 = lin.linearised(100.0);
+  const plant::LinearModel at300 = lin.linearised(300.0);
+  const Eigen::MatrixXd per_hz = (at100.a - rest.a) / 100.0;
+  const double scale = std::max(1.0, at300.a.cwiseAbs().maxCoeff());
+  if ((at300.a - rest.a - 300.0 * per_hz).cwiseAbs().maxCoeff() > 1e-9 * scale ||
+      at100.b != rest.b || at100.c != rest.c || at300.b != rest.b || at300.c != rest.c) {
+    throw std::invalid_argument(
+        "the plant's linearisation is not affine in the speed (the modal analysis takes it from "
+        "0 and 100 Hz)");
+  }
+  return [rest, per_hz, mode, ts_s](double speed_hz) {
+    plant::LinearModel m = rest;
+    m.a += speed_hz * per_hz;
+    return control::sample_modal_plant(m, mode, ts_s);
+  };
+}
+
+}  // namespace
+
 HarmonicModel harmonic_model(const sim::Scenario& s) {
   const plant::Linearisable* lin = linearisable(*s.plant);
   if (lin == nullptr) throw config::ConfigError(s.path + ": this plant has no linearisation");
@@ -47,6 +74,21 @@ HarmonicModel harmonic_model(const sim::Scenario& s) {
   HarmonicModel m;
   m.scenario = s.name;
   try {
+    if (s.plant->axes() == 4) {
+      using control::RotorMode;
+      for (RotorMode mode : {RotorMode::kTranslational, RotorMode::kConical}) {
+        HarmonicMode h;
+        h.name = control::rotor_mode_name(mode);
+        h.key_prefix = mode == RotorMode::kTranslational ? "" : "conical_";
+        h.design = control::modal_harmonic_design(*cc, s.computation_delay_samples, mode);
+        h.plant_at = modal_plant_at(*lin, mode, s.control_period_s());
+        (void)h.plant_at(300.0);  // the reduction's check at speed, before any analysis
+        m.modes.push_back(std::move(h));
+      }
+      m.plant = m.modes.front().plant_at(0.0);
+      m.design = m.modes.front().design;
+      return m;
+    }
     const plant::LinearModel model = lin->linearised(0.0);
     control::require_isotropic_plane(model, 0, s.control_period_s());
     m.plant = control::sample_axis_plant(model, 0, s.control_period_s());
@@ -57,38 +99,41 @@ HarmonicModel harmonic_model(const sim::Scenario& s) {
   return m;
 }
 
-std::string harmonic_margins_text(const HarmonicModel& m, const std::vector<double>& speeds,
-                                  const control::HarmonicModelOptions& options) {
+namespace {
+
+// The conditions of one plane channel (or one rotor mode: what names it).
+std::string margins_text(const std::string& what, const control::PlantAtSpeed& plant_at,
+                         const control::HarmonicDesign& d, const std::vector<double>& speeds,
+                         const control::HarmonicModelOptions& options) {
   using namespace control;
-  const HarmonicDesign& d = m.design;
   std::string out = format(
       "paper A stability conditions of %s (K_rc %.5f A/A, N1 %.2f, a_f %.4f, 1x tooth %.4f, "
       "eps %.1f rad/s, theta %.1f deg)\n",
-      m.scenario.c_str(), d.rc_params.gain_A_per_A, d.rc_params.lead_samples,
-      d.rc_params.forgetting, d.rc_tooth_1x, d.eps_rad_s, d.theta_rad * kDeg);
+      what.c_str(), d.rc_params.gain_A_per_A, d.rc_params.lead_samples, d.rc_params.forgetting,
+      d.rc_tooth_1x, d.eps_rad_s, d.theta_rad * kDeg);
   if (d.rc) {
     RcConditionOptions paper;
     paper.reading = LoopReading::kContinuous;
     paper.with_q = false;
     out += "repetitive loop (31)/(32):\n";
-    out += rc_line("continuous, no Q, w <= 1e4 (paper)", evaluate_rc_condition(m.plant, d, paper),
-                   d.rc_params.gain_A_per_A);
+    out += rc_line("continuous, no Q, w <= 1e4 (paper)",
+                   evaluate_rc_condition(plant_at(0.0), d, paper), d.rc_params.gain_A_per_A);
     for (double f : speeds) {
       RcConditionOptions sampled;
       sampled.speed_hz = f;
-      const std::string what = format("sampled, Q, to Nyquist, %.0f Hz", f);
-      out += rc_line(what.c_str(), evaluate_rc_condition(m.plant, d, sampled),
+      const std::string line = format("sampled, Q, to Nyquist, %.0f Hz", f);
+      out += rc_line(line.c_str(), evaluate_rc_condition(plant_at(f), d, sampled),
                      d.rc_params.gain_A_per_A);
     }
     RcConditionOptions lead;
     lead.speed_hz = speeds.empty() ? 200.0 : speeds.front();
     out += "  N1 satisfying (31), sampled:";
-    for (const LeadInterval& i : rc_lead_range(m.plant, d, lead, 0.0, 10.0, 0.05)) {
+    for (const LeadInterval& i : rc_lead_range(plant_at(lead.speed_hz), d, lead, 0.0, 10.0, 0.05)) {
       out += format(" [%.2f, %.2f]", i.from_samples, i.to_samples);
     }
     paper.speed_hz = 0.0;
     out += "; continuous (paper):";
-    for (const LeadInterval& i : rc_lead_range(m.plant, d, paper, 0.0, 10.0, 0.05)) {
+    for (const LeadInterval& i : rc_lead_range(plant_at(0.0), d, paper, 0.0, 10.0, 0.05)) {
       out += format(" [%.2f, %.2f]", i.from_samples, i.to_samples);
     }
     out += "\n";
@@ -97,7 +142,7 @@ std::string harmonic_margins_text(const HarmonicModel& m, const std::vector<doub
       "speed [Hz]  N/rev  arg S1 [deg]  (36) margin [deg]  printed (36) [deg]  arg S2 [deg]  (41) "
       "margin [deg]  max|lambda| at theta  K_rc limit (eigenvalues) [A/A]\n";
   for (double f : speeds) {
-    const PlaneClosedLoop loop(m.plant, d, f, options);
+    const PlaneClosedLoop loop(plant_at(f), d, f, options);
     const NotchCondition n = notch_condition(loop, d.theta_rad);
     const StiffnessCondition s = stiffness_condition(loop);
     const double limit = d.rc ? rc_gain_limit(loop, d.theta_rad, 0.1) : 0.0;
@@ -105,6 +150,28 @@ std::string harmonic_margins_text(const HarmonicModel& m, const std::vector<doub
                   loop.samples_per_revolution(), n.arg_s1_deg, n.margin_deg,
                   n.paper_printed_margin_deg, s.arg_s2_deg, s.margin_deg, s.applicable ? "" : "*",
                   loop.spectral_radius(d.theta_rad), limit);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string harmonic_margins_text(const HarmonicModel& m, const std::vector<double>& speeds,
+                                  const control::HarmonicModelOptions& options) {
+  std::string out;
+  if (!m.modal()) {
+    const control::SampledAxisPlant& plant = m.plant;
+    out = margins_text(
+        m.scenario, [&plant](double) { return plant; }, m.design, speeds, options);
+  }
+  for (const HarmonicMode& mode : m.modes) {
+    const double mix = mode.design.gcm_params.k_x_N_m / m.modes.front().design.gcm_params.k_x_N_m;
+    out += format(
+        "%s mode: (A %s B) / 2 of the sensor planes, G_cm bearing mix %.4f of the "
+        "translational one\n",
+        mode.name.c_str(), mode.key_prefix.empty() ? "+" : "-", mix);
+    out += margins_text(m.scenario + ", " + mode.name + " mode", mode.plant_at, mode.design, speeds,
+                        options);
   }
   out += "(* (41) is the resonant G_cm's condition; this design's G_cm is direct)\n";
   return out;
@@ -129,13 +196,34 @@ std::string theta_table_text(const std::vector<control::ThetaStability>& table) 
   return out;
 }
 
-nlohmann::json theta_schedule_json(const HarmonicModel& m,
-                                   const std::vector<control::ThetaStability>& table,
-                                   const std::string& command) {
+namespace {
+
+// One mode's keys of a schedule point, the interval around the (unwrapped) theta.
+void add_point_keys(nlohmann::json& p, const std::string& prefix,
+                    const control::ThetaStability& t) {
+  const auto widest =
+      std::max_element(t.stable.begin(), t.stable.end(),
+                       [](const auto& a, const auto& b) { return a.width_deg() < b.width_deg(); });
+  const double shift = t.theta_deg - widest->centre_deg();
+  const double turns = std::round(shift / 360.0) * 360.0;
+  p[prefix + "theta_deg"] = std::round(t.theta_deg * 100.0) / 100.0;
+  p[prefix + "margin_deg"] = std::round(t.margin_deg * 100.0) / 100.0;
+  p[prefix + "stable_deg"] = pair_deg(widest->from_deg + turns, widest->to_deg + turns);
+  const double fo_turns = std::round((t.theta_deg - t.first_order.centre_deg()) / 360.0) * 360.0;
+  p[prefix + "first_order_deg"] =
+      pair_deg(t.first_order.from_deg + fo_turns, t.first_order.to_deg + fo_turns);
+}
+
+nlohmann::json schedule_points(const std::string& scenario,
+                               const std::vector<std::string>& prefixes,
+                               const std::vector<std::vector<control::ThetaStability>>& tables) {
   nlohmann::json points = nlohmann::json::array();
   bool ended = false;
-  for (const auto& t : table) {
-    if (!t.found) {
+  for (std::size_t k = 0; k < tables.front().size(); ++k) {
+    bool found = true;
+    for (const auto& table : tables) found = found && table.at(k).found;
+    const double speed_hz = tables.front()[k].speed_hz;
+    if (!found) {
       if (!points.empty()) ended = true;
       continue;
     }
@@ -143,27 +231,24 @@ nlohmann::json theta_schedule_json(const HarmonicModel& m,
       throw config::ConfigError(
           format("%s: no stable theta between two stable speeds (below "
                  "%.1f Hz): a schedule cannot express the gap",
-                 m.scenario.c_str(), t.speed_hz));
+                 scenario.c_str(), speed_hz));
     }
-    const auto widest = std::max_element(
-        t.stable.begin(), t.stable.end(),
-        [](const auto& a, const auto& b) { return a.width_deg() < b.width_deg(); });
-    // The interval around the (unwrapped) theta.
-    const double shift = t.theta_deg - widest->centre_deg();
-    const double turns = std::round(shift / 360.0) * 360.0;
     nlohmann::json p;
-    p["speed_hz"] = t.speed_hz;
-    p["theta_deg"] = std::round(t.theta_deg * 100.0) / 100.0;
-    p["margin_deg"] = std::round(t.margin_deg * 100.0) / 100.0;
-    p["stable_deg"] = pair_deg(widest->from_deg + turns, widest->to_deg + turns);
-    const double fo_turns = std::round((t.theta_deg - t.first_order.centre_deg()) / 360.0) * 360.0;
-    p["first_order_deg"] =
-        pair_deg(t.first_order.from_deg + fo_turns, t.first_order.to_deg + fo_turns);
+    p["speed_hz"] = speed_hz;
+    for (std::size_t m = 0; m < tables.size(); ++m) add_point_keys(p, prefixes[m], tables[m][k]);
     points.push_back(p);
   }
   if (points.size() < 2) {
-    throw config::ConfigError(m.scenario + ": fewer than two speeds with a stable theta");
+    throw config::ConfigError(scenario + ": fewer than two speeds with a stable theta");
   }
+  return points;
+}
+
+}  // namespace
+
+nlohmann::json theta_schedule_json(const HarmonicModel& m,
+                                   const std::vector<control::ThetaStability>& table,
+                                   const std::string& command) {
   nlohmann::json j;
   j["description"] =
       "Notch phase schedule for " + m.scenario +
@@ -173,7 +258,36 @@ nlohmann::json theta_schedule_json(const HarmonicModel& m,
       "theta its centre, margin_deg its half width, first_order_deg condition (36)'s interval "
       "|arg S1 + theta| < 90 deg beside it (docs/stability.md).";
   j["source"] = "generated by `" + command + "` (control/harmonic_stability.hpp)";
-  j["points"] = points;
+  j["points"] = schedule_points(m.scenario, {""}, {table});
+  return j;
+}
+
+nlohmann::json theta_schedule_json(const HarmonicModel& m,
+                                   const std::vector<std::vector<control::ThetaStability>>& tables,
+                                   const std::string& command) {
+  if (tables.size() != m.modes.size() || tables.empty()) {
+    throw std::invalid_argument("theta_schedule_json: one table per mode");
+  }
+  for (const auto& t : tables) {
+    if (t.size() != tables.front().size()) {
+      throw std::invalid_argument("theta_schedule_json: the modes' tables differ in length");
+    }
+  }
+  std::vector<std::string> prefixes;
+  for (const HarmonicMode& mode : m.modes) prefixes.push_back(mode.key_prefix);
+  nlohmann::json j;
+  j["description"] =
+      "Modal notch phase schedule for " + m.scenario +
+      "'s compound controller (PID + RC + modal notch + G_cm as configured, two bearing planes), "
+      "adaptive_notch.hpp convention: at each speed, per rotor mode, the interval of the mode's "
+      "notch phase where every eigenvalue of the sampled closed loop of the mode (translational "
+      "(A + B) / 2: theta_deg, margin_deg, stable_deg, first_order_deg; conical (A - B) / 2, "
+      "gyroscopically coupled: the conical_ keys, the same meaning) is inside the unit circle "
+      "(stable_deg, the widest one), theta its centre, margin_deg its half width, first_order_deg "
+      "condition (36)'s interval |arg S1 + theta| < 90 deg beside it (docs/stability.md).";
+  j["source"] = "generated by `" + command +
+                "` (control/harmonic_stability.hpp, control/modal_reduction.hpp)";
+  j["points"] = schedule_points(m.scenario, prefixes, tables);
   return j;
 }
 
@@ -183,12 +297,15 @@ std::string theta_schedule_file_text(const nlohmann::json& j) {
   const auto& points = j.at("points");
   for (std::size_t k = 0; k < points.size(); ++k) {
     const auto& p = points[k];
-    out += "    {\"speed_hz\": " + p.at("speed_hz").dump() +
-           ", \"theta_deg\": " + p.at("theta_deg").dump() +
-           ", \"margin_deg\": " + p.at("margin_deg").dump() +
-           ", \"stable_deg\": " + p.at("stable_deg").dump() +
-           ", \"first_order_deg\": " + p.at("first_order_deg").dump() + "}" +
-           (k + 1 < points.size() ? ",\n" : "\n");
+    out += "    {\"speed_hz\": " + p.at("speed_hz").dump();
+    for (const char* prefix : {"", "conical_"}) {
+      if (!p.contains(std::string(prefix) + "theta_deg")) continue;
+      for (const char* key : {"theta_deg", "margin_deg", "stable_deg", "first_order_deg"}) {
+        const std::string name = std::string(prefix) + key;
+        out += ", \"" + name + "\": " + p.at(name).dump();
+      }
+    }
+    out += std::string("}") + (k + 1 < points.size() ? ",\n" : "\n");
   }
   return out + "  ]\n}\n";
 }

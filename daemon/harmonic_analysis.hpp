@@ -12,17 +12,31 @@
 
 namespace ambd::daemon {
 
-/// The plane model of a scenario: its plant's first axis sampled at the control rate (the plane
-/// must be isotropic and decoupled) and its compound controller's design with the scenario's
-/// computation delay.
+/// One rotor mode of a two-plane rotor (control/modal_reduction.hpp): its channel at each speed
+/// (the gyroscopic coupling makes it depend on the speed) and the compound controller's design as
+/// the mode sees it (its notch phase, G_cm's bearing mix).
+struct HarmonicMode {
+  std::string name;        ///< "translational", "conical"
+  std::string key_prefix;  ///< of its keys in the schedule file: "" or "conical_"
+  control::HarmonicDesign design;
+  control::PlantAtSpeed plant_at;
+};
+
+/// The plane model of a scenario. One bearing plane (2 axes): its plant's first axis sampled at
+/// the control rate (the plane must be isotropic and decoupled) and its compound controller's
+/// design with the scenario's computation delay; modes empty. Two planes (4 axes): the
+/// translational and the conical mode (plant and design are the translational mode's, at rest).
 struct HarmonicModel {
   std::string scenario;
   control::SampledAxisPlant plant;
   control::HarmonicDesign design;
+  std::vector<HarmonicMode> modes;
+  [[nodiscard]] bool modal() const noexcept { return !modes.empty(); }
 };
 
-/// Throws config::ConfigError if the plant has no linearisation, is coupled or anisotropic, or
-/// the controller is not a compound controller.
+/// Throws config::ConfigError if the plant has no linearisation, is coupled or anisotropic (one
+/// plane), is not mirror-symmetric or its linearisation not affine in the speed (two planes), or
+/// the controller is not a compound controller (with modal_notch on two planes).
 [[nodiscard]] HarmonicModel harmonic_model(const sim::Scenario& scenario);
 
 /// (31)/(32) in both readings, the N1 range, and at each speed (36), (41) and the eigenvalues at
@@ -43,6 +57,13 @@ struct HarmonicModel {
 [[nodiscard]] nlohmann::json theta_schedule_json(const HarmonicModel& model,
                                                  const std::vector<control::ThetaStability>& table,
                                                  const std::string& command);
+
+/// The same for a modal model: one table per mode (model.modes' order, the same speeds); each
+/// point carries every mode's keys with its key_prefix (conical_theta_deg, ...), and a speed
+/// counts as stable only if every mode has a stable theta there.
+[[nodiscard]] nlohmann::json theta_schedule_json(
+    const HarmonicModel& model, const std::vector<std::vector<control::ThetaStability>>& tables,
+    const std::string& command);
 
 /// The schedule as the file is written: description and source, then one point per line.
 [[nodiscard]] std::string theta_schedule_file_text(const nlohmann::json& schedule);

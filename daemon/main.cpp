@@ -74,10 +74,21 @@ int analyze_harmonic(const std::string& scenario_path, double speed_hz, const Ha
     std::cout << ambd::daemon::harmonic_margins_text(model, speeds, o.scan.model);
   }
   if (!o.schedule_path.empty()) {
-    const auto table = ambd::control::theta_schedule(model.plant, model.design, o.from_hz, o.to_hz,
-                                                     o.step_hz, o.scan);
-    std::cout << ambd::daemon::theta_table_text(table);
-    const nlohmann::json j = ambd::daemon::theta_schedule_json(model, table, command);
+    nlohmann::json j;
+    if (model.modal()) {
+      std::vector<std::vector<ambd::control::ThetaStability>> tables;
+      for (const ambd::daemon::HarmonicMode& mode : model.modes) {
+        tables.push_back(ambd::control::theta_schedule(mode.plant_at, mode.design, o.from_hz,
+                                                       o.to_hz, o.step_hz, o.scan));
+        std::cout << mode.name << " mode:\n" << ambd::daemon::theta_table_text(tables.back());
+      }
+      j = ambd::daemon::theta_schedule_json(model, tables, command);
+    } else {
+      const auto table = ambd::control::theta_schedule(model.plant, model.design, o.from_hz,
+                                                       o.to_hz, o.step_hz, o.scan);
+      std::cout << ambd::daemon::theta_table_text(table);
+      j = ambd::daemon::theta_schedule_json(model, table, command);
+    }
     std::ofstream out(o.schedule_path);
     if (!out) {
       std::cerr << "ambd: cannot write " << o.schedule_path << "\n";
