@@ -5,8 +5,10 @@
 // only (dynamic Eigen matrices, allocates).
 //
 // Complex plane signal. The plane's two axes x, y are written as c = x + j y. The plant must be
-// isotropic and decoupled (model A: sample_axis_plant checks it), and every per-axis part (PID,
-// RC filters, G_cm) has real coefficients, so it acts on c as on each axis; the notch
+// isotropic and decoupled (model A: sample_axis_plant checks it), or one mode of a mirror-symmetric
+// two-plane rotor (model C: modal_reduction.hpp, whose conical channel has complex coefficients
+// from the gyroscopic coupling; the plant channel is complex for that), and every per-axis part
+// (PID, RC filters, G_cm) has real coefficients, so it acts on c as on each axis; the notch
 // (control/adaptive_notch.hpp) and the feed-forward of the target (a complex gain on the plane's
 // phasor, compound_controller.hpp) are complex-linear in c. The plane is then ONE complex linear
 // system c_{k+1} = A c_k of the size of one axis, and the real two-axis loop's eigenvalues are
