@@ -258,13 +258,13 @@ def fallback_note(report):
     return ", fell back to PID at t = %.2f s" % t if t is not None else ""
 
 
-def ramp_reduction(ramp, pid):
+def ramp_reduction(ramp, pid, signals=("f_x",)):
     """Per order, the force below PID only in each window of the two ramps' "ramp_"/"conv_"
-    series (same windows), and the rotor speeds of the windows."""
+    series (same windows; the least over the signals), and the rotor speeds of the windows."""
     a = series(ramp, "ramp_") or series(ramp)
     b = series(pid, "ramp_") or series(pid)
-    red = [[wb["harmonics_db"]["f_x"][o] - wa["harmonics_db"]["f_x"][o] for wa, wb in zip(a, b)]
-           for o in ORDERS]
+    red = [[min(wb["harmonics_db"][sig][o] - wa["harmonics_db"][sig][o] for sig in signals)
+            for wa, wb in zip(a, b)] for o in ORDERS]
     return red, [w["rotor_hz"] for w in a]
 
 
@@ -365,7 +365,7 @@ def main():
              "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz",
              "paper_a_compound_ramp_scheduled", "paper_a_compound_ramp_scheduled_rc",
              "paper_a_compound_ramp_fixed_theta",
-             "paper_a_pid_ramp"] + ROBUSTNESS_EXTRA
+             "paper_a_pid_ramp", "model_c_compound_ramp", "model_c_pid_ramp"] + ROBUSTNESS_EXTRA
     with tempfile.TemporaryDirectory() as tmp:
         r = {n: simulate(ambd, n + ".json", tmp) for n in names}
 
@@ -468,6 +468,31 @@ def main():
                 ax, triple(levels(mp, "spinning_200hz", sig)), triple(ref), triple(fin),
                 triple(diff(ref, fin)), triple(tuple(c[0] for c in conv), 2)))
         L.append("")
+    L.append("The notches run on the rotor's modes (`\"coordinates\": \"modal\"`, translational"
+             " theta -100 deg, conical theta 30 deg, `docs/controller.md`); the RC's 1x tooth"
+             " forgets at 0.9 per revolution (0.99 took 0.8 s to settle at 1x).")
+    L.append("")
+    red, hz = ramp_reduction(r["model_c_compound_ramp"], r["model_c_pid_ramp"],
+                             ("f_xA", "f_yA", "f_xB", "f_yB"))
+    worst = tuple(min(x) for x in red)
+    first_met = []
+    for x in red:
+        ok = [i for i in range(len(x)) if all(v >= RAMP_GOAL_DB for v in x[i:])]
+        first_met.append("%.0f" % hz[ok[0]] if ok else "-")
+    L.append("Speed ramp 50 -> 230 Hz at 20 Hz/s (`model_c_compound_ramp.json` against the PID-only"
+             " `model_c_pid_ramp.json`, 0.1 um couple unbalance at 40 deg so that the conical loop"
+             " carries a disturbance, 1x runout calibrated, both notch phases scheduled from"
+             " `theta_schedule_model_c_compound.json`%s), %d windows of 0.1 s, %.0f to %.0f Hz:"
+             " force below PID only, least over the four axes and the ramp, 1x / 3x / 5x %s dB"
+             " (at %s Hz); at least %.0f dB from %s Hz on; at the end %s dB. 3x and 5x are the"
+             " RC's, slow at low speed as on model A (next section). The ramp ends at 230 Hz: the"
+             " schedule ends at 240 Hz, where no conical phase is stable with this RC gain, and"
+             " from about 255 Hz the conical whirl is unstable under the PID alone"
+             " (`docs/stability.md`)." % (
+                 fallback_note(r["model_c_compound_ramp"]), len(hz), hz[0], hz[-1], triple(worst),
+                 "/".join("%.0f" % hz[x.index(min(x))] for x in red), RAMP_GOAL_DB,
+                 " / ".join(first_met), triple(tuple(x[-1] for x in red))))
+    L.append("")
     L.append("## Comparison: Herzog's generalized notch filter (1996)")
     L.append("")
     L.append("The comparison method (`docs/controller.md`, kind `generalized_notch`): the same PID"

@@ -4,7 +4,8 @@
 // The force harmonics along the ramp come from the window series ramp_000 .. ramp_124 (0.1 s,
 // 2 Hz of speed each: a longer window's DFT at the mean speed smears the PID-only reference's
 // 3x and 5x chirps and under-reads them by up to 8 dB at 0.5 s). Sensor noise is off in the
-// three scenarios: in 0.1 s windows it alone reads about -10 dB re 1 N at 3x and 5x.
+// three scenarios: in 0.1 s windows it alone reads about -10 dB re 1 N at 3x and 5x. Model C's
+// ramp (two bearing planes, modal notch) is the last test.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -26,8 +27,9 @@ json simulate(const std::string& name) {
   return read_json_file(out);
 }
 
-double force_db(const json& r, const std::string& window, const char* order) {
-  return r["windows"][window]["harmonics_db"]["f_x"][order].get<double>();
+double force_db(const json& r, const std::string& window, const char* order,
+                const char* signal = "f_x") {
+  return r["windows"][window]["harmonics_db"][signal][order].get<double>();
 }
 
 TEST(CompoundRamp, ScheduledThetaCompensatesAlongTheRampFixedThetaFallsBack) {
@@ -81,6 +83,33 @@ TEST(CompoundRamp, RepetitiveControllerAloneOnThreeAndFiveXIsStableAlongTheRamp)
     }
   }
   EXPECT_GT(worst_3x_db, 15.0);
+}
+
+// Model C with one notch per rotor mode, both phases scheduled (theta_schedule_model_c_compound,
+// 10-240 Hz), 0.1 um couple unbalance exciting the conical loop, 50 -> 230 Hz: it compensates to
+// the end; 1x stays at least 30 dB below PID only on every axis in every window (ambd simulate:
+// 49.0 dB at the least), and the RC's 3x and 5x meet 30 dB from about 100 Hz on (below that they
+// are slow, as on model A).
+TEST(CompoundRamp, ModelCWithBothNotchPhasesScheduledCompensatesAlongTheRamp) {
+  const json pid = simulate("model_c_pid_ramp");
+  const json comp = simulate("model_c_compound_ramp");
+  EXPECT_EQ(comp["final_state"], "compensating");
+  EXPECT_TRUE(comp["supervised"]["fallback_t_s"].is_null());
+  EXPECT_EQ(comp["touchdowns"], 0);
+  for (int w = 0; w < 90; ++w) {
+    char name[16];
+    std::snprintf(name, sizeof name, "ramp_%03d", w);
+    for (const char* axis : {"f_xA", "f_yA", "f_xB", "f_yB"}) {
+      EXPECT_LT(force_db(comp, name, "1", axis), force_db(pid, name, "1", axis) - 30.0)
+          << name << " " << axis;
+      if (w < 25) continue;  // 3x and 5x from 101 Hz
+      for (const char* o : {"3", "5"}) {
+        EXPECT_LT(force_db(comp, name, o, axis), force_db(pid, name, o, axis) - 30.0)
+            << name << " " << axis << " " << o;
+      }
+    }
+  }
+  EXPECT_NEAR(comp["windows"]["ramp_089"]["rotor_hz"].get<double>(), 229.0, 0.5);
 }
 
 }  // namespace
