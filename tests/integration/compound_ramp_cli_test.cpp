@@ -27,6 +27,12 @@ json simulate(const std::string& name) {
   return read_json_file(out);
 }
 
+std::string ramp_window(int w) {
+  char name[16];
+  std::snprintf(name, sizeof name, "ramp_%03d", w);
+  return name;
+}
+
 double force_db(const json& r, const std::string& window, const char* order,
                 const char* signal = "f_x") {
   return r["windows"][window]["harmonics_db"][signal][order].get<double>();
@@ -49,8 +55,7 @@ TEST(CompoundRamp, ScheduledThetaCompensatesAlongTheRampFixedThetaFallsBack) {
   // scheduled (issue 3's goal; ambd simulate: 40.3 / 105 / 103 dB at the least, at 51 Hz),
   // within 1 dB of PID only at 1x once fixed theta has fallen back.
   for (int w = 0; w < 125; ++w) {
-    char name[16];
-    std::snprintf(name, sizeof name, "ramp_%03d", w);
+    const std::string name = ramp_window(w);
     for (const char* o : {"1", "3", "5"}) {
       EXPECT_LT(force_db(scheduled, name, o), force_db(pid, name, o) - 30.0) << name << " " << o;
     }
@@ -70,8 +75,7 @@ TEST(CompoundRamp, RepetitiveControllerAloneOnThreeAndFiveXIsStableAlongTheRamp)
   EXPECT_EQ(rc["touchdowns"], 0);
   double worst_3x_db = 1e9;
   for (int w = 0; w < 125; ++w) {
-    char name[16];
-    std::snprintf(name, sizeof name, "ramp_%03d", w);
+    const std::string name = ramp_window(w);
     EXPECT_LT(force_db(rc, name, "1"), force_db(pid, name, "1") - 30.0) << name;
     const double r3 = force_db(pid, name, "3") - force_db(rc, name, "3");
     worst_3x_db = std::min(worst_3x_db, r3);
@@ -97,8 +101,7 @@ TEST(CompoundRamp, ModelCWithBothNotchPhasesScheduledCompensatesAlongTheRamp) {
   EXPECT_TRUE(comp["supervised"]["fallback_t_s"].is_null());
   EXPECT_EQ(comp["touchdowns"], 0);
   for (int w = 0; w < 90; ++w) {
-    char name[16];
-    std::snprintf(name, sizeof name, "ramp_%03d", w);
+    const std::string name = ramp_window(w);
     for (const char* axis : {"f_xA", "f_yA", "f_xB", "f_yB"}) {
       EXPECT_LT(force_db(comp, name, "1", axis), force_db(pid, name, "1", axis) - 30.0)
           << name << " " << axis;
