@@ -46,7 +46,8 @@ cd pid_response(const HarmonicDesign& d, double w, LoopReading reading) {
   return g.kp_A_per_m * c;
 }
 
-// The paper's G_f Q e^{j w T1} in continuous time (G1 = (s + g1_zero) / s, no DC block).
+// The paper's G_f Q e^{j w T1} in continuous time (G1 = (s + g1_zero) / s, no DC block), with
+// the low-frequency shelf B when there is one.
 cd continuous_compensator(const RepetitiveControllerParams& r, double w, bool with_q) {
   const cd s(0.0, w);
   cd h = (s + r.g1_zero_rad_s) / s;
@@ -54,6 +55,9 @@ cd continuous_compensator(const RepetitiveControllerParams& r, double w, bool wi
     h *= (s / r.g2_zero_rad_s + 1.0) / (s / r.g2_pole_rad_s + 1.0);
   if (with_q) {
     for (int k = 0; k < r.q_order; ++k) h *= r.q_corner_rad_s / (s + r.q_corner_rad_s);
+  }
+  if (r.low_boost != 1.0) {
+    h *= (s + r.low_boost * r.low_boost_corner_rad_s) / (s + r.low_boost_corner_rad_s);
   }
   return h * std::polar(1.0, w * r.lead_samples * r.dt_s);
 }

@@ -38,13 +38,23 @@ BiquadCoefficients input_filter(const RepetitiveControllerParams& p) {
   return c;
 }
 
-SosFilter<2> output_filter(const RepetitiveControllerParams& p) {
-  if (p.g2_order == 0 && p.q_order == 0) return SosFilter<2>();
-  const std::vector<double> num = poly::multiply(power({1.0 / p.g2_zero_rad_s, 1.0}, p.g2_order),
-                                                 power({p.q_corner_rad_s}, p.q_order));
-  const std::vector<double> den = poly::multiply(power({1.0 / p.g2_pole_rad_s, 1.0}, p.g2_order),
-                                                 power({1.0, p.q_corner_rad_s}, p.q_order));
-  return make_sos_filter<2>(tustin(ContinuousTf(num, den), p.dt_s));
+bool has_low_boost(const RepetitiveControllerParams& p) {
+  return p.low_boost != 1.0;
+}
+
+SosFilter<3> output_filter(const RepetitiveControllerParams& p) {
+  const bool boost = has_low_boost(p);
+  if (p.g2_order == 0 && p.q_order == 0 && !boost) return SosFilter<3>();
+  std::vector<double> num = poly::multiply(power({1.0 / p.g2_zero_rad_s, 1.0}, p.g2_order),
+                                           power({p.q_corner_rad_s}, p.q_order));
+  std::vector<double> den = poly::multiply(power({1.0 / p.g2_pole_rad_s, 1.0}, p.g2_order),
+                                           power({1.0, p.q_corner_rad_s}, p.q_order));
+  if (boost) {  // without it the cascade is exactly the one of G2^n2 Q^nq
+    const double wb = p.low_boost_corner_rad_s;
+    num = poly::multiply(num, {1.0, p.low_boost * wb});
+    den = poly::multiply(den, {1.0, wb});
+  }
+  return make_sos_filter<3>(tustin(ContinuousTf(num, den), p.dt_s));
 }
 
 }  // namespace
@@ -69,6 +79,12 @@ std::string_view repetitive_controller_problem(const RepetitiveControllerParams&
   }
   if (!finite_positive(p.dc_block_rad_s) || p.dc_block_rad_s * p.dt_s >= std::numbers::pi) {
     return "dc_block_rad_s must be > 0 and below pi / dt_s";
+  }
+  if (!finite_positive(p.low_boost)) return "low_boost must be finite and > 0";
+  if (has_low_boost(p) && (!finite_positive(p.low_boost_corner_rad_s) ||
+                           p.low_boost * p.low_boost_corner_rad_s * p.dt_s >= std::numbers::pi ||
+                           p.low_boost_corner_rad_s * p.dt_s >= std::numbers::pi)) {
+    return "low_boost_corner_rad_s must be > 0 with the shelf's pole and zero below pi / dt_s";
   }
   if (!finite_positive(p.output_limit_A)) return "output_limit_A must be > 0";
   if (!finite_positive(p.min_speed_hz)) return "min_speed_hz must be > 0";

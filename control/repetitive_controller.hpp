@@ -41,6 +41,15 @@
 //   + e_k: its DC tooth has coefficient 0 instead of a_f, and every harmonic (angular mean 0)
 //   is untouched. This is also what keeps a DC transient at the input (a reference step, the
 //   start) from being stored for 1/(1 - a_f) revolutions.
+// Optional low-frequency shelf B = (s + b w_b)/(s + w_b) (low_boost = b, low_boost_corner_rad_s
+// = w_b; Tustin, one more first-order factor in the output cascade, so every analysis sees it
+// through compensator_response() and output_stage()). Below the PID's crossover G_f's lead G2^2
+// leaves |X| small at the low harmonics of a low speed (3x of 55 Hz: a sixth of 3x of 200 Hz),
+// while K_rc is capped by the small-gain bound near 1 kHz; B raises the loop gain below w_b by up
+// to b. Its cost is phase near 1 kHz, about -(b - 1) w_b / w, which lowers that bound, so K_rc has
+// to be chosen again with B in (config/controllers/compound_paper_a_rc_boost.json). b = 1 (the
+// default) leaves the cascade exactly G2^n2 Q^nq.
+//
 // The forgetting factor a_f also keeps the RC's 1x internal model finite where the adaptive
 // notch models 1x as well (REPORT.md A5: with a_f = 1 no notch phase is stable below ~95 Hz).
 //
@@ -85,8 +94,12 @@ struct RepetitiveControllerParams {
   double g2_zero_rad_s = 500.0;  ///< G2 = (s / zero + 1) / (s / pole + 1) (paper: 1/0.002)
   double g2_pole_rad_s = 1e4;    ///< paper: 1/0.0001
   int g2_order = 2;              ///< 0..2 (paper: 2)
-  double output_limit_A = 1.0;   ///< |u| <= output_limit_A
-  double min_speed_hz = 1.0;     ///< below this the RC is reset and outputs zero, > 0
+  /// Low-frequency shelf B = (s + b w_b)/(s + w_b) in the output cascade: gain b below w_b,
+  /// 1 above (see the header comment). b = low_boost > 0; 1 = no stage (the default).
+  double low_boost = 1.0;
+  double low_boost_corner_rad_s = 1000.0;  ///< w_b, used only when low_boost != 1
+  double output_limit_A = 1.0;             ///< |u| <= output_limit_A
+  double min_speed_hz = 1.0;               ///< below this the RC is reset and outputs zero, > 0
   /// Reset when the speed moved by more than this fraction within one revolution; 0 = never.
   double reset_speed_jump_fraction = 0.1;
 };
@@ -138,14 +151,14 @@ class RepetitiveController {
   [[nodiscard]] const RepetitiveControllerParams& params() const noexcept { return params_; }
   [[nodiscard]] double output_A() const noexcept { return output_A_; }
   [[nodiscard]] const Memory& memory() const noexcept { return memory_; }
-  /// Analysis: the input filter G1' and the output cascade G2^n2 Q^nq as implemented.
+  /// Analysis: the input filter G1' and the output cascade G2^n2 Q^nq B as implemented.
   [[nodiscard]] const Biquad& input_stage() const noexcept { return input_; }
-  [[nodiscard]] const SosFilter<2>& output_stage() const noexcept { return output_; }
+  [[nodiscard]] const SosFilter<3>& output_stage() const noexcept { return output_; }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
   /// Resets caused by speed jumps and by the speed falling below min_speed_hz.
   [[nodiscard]] std::uint64_t speed_resets() const noexcept { return speed_resets_; }
 
-  /// Analysis: K_rc G1'(z) G2(z)^n2 Q(z)^nq e^{j w T1} at z = e^{j w Ts}, the implemented
+  /// Analysis: K_rc G1'(z) G2(z)^n2 Q(z)^nq B(z) e^{j w T1} at z = e^{j w Ts}, the implemented
   /// compensator without the memory. X = compensator_response(w) S0(w).
   [[nodiscard]] std::complex<double> compensator_response(double omega_rad_s) const noexcept;
   /// Analysis: per-revolution contraction of harmonic w: |a_f + compensator_response(w) s0|.
@@ -157,7 +170,7 @@ class RepetitiveController {
 
   RepetitiveControllerParams params_;
   Biquad input_;         // G1' = s (s + g1_zero) / (s + dc_block)^2
-  SosFilter<2> output_;  // G2^n2 Q^nq
+  SosFilter<3> output_;  // G2^n2 Q^nq B
   Memory memory_;
   double output_A_ = 0.0;
   bool running_ = false;              // false below min_speed_hz

@@ -165,6 +165,9 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
     p.rc.g2_zero_rad_s = rc->number("g2_zero_rad_s", p.rc.g2_zero_rad_s, kPositive);
     p.rc.g2_pole_rad_s = rc->number("g2_pole_rad_s", p.rc.g2_pole_rad_s, kPositive);
     p.rc.g2_order = static_cast<int>(rc->integer("g2_order", p.rc.g2_order, 0, 2));
+    p.rc.low_boost = rc->number("low_boost", p.rc.low_boost, Range{0.01, 100.0});
+    p.rc.low_boost_corner_rad_s =
+        rc->number("low_boost_corner_rad_s", p.rc.low_boost_corner_rad_s, kPositive);
     p.rc.output_limit_A = rc->number("output_limit_A", p.rc.output_limit_A, kPositive);
     p.rc.reset_speed_jump_fraction =
         rc->number("reset_speed_jump_fraction", p.rc.reset_speed_jump_fraction, Range{0.0, 0.99});
