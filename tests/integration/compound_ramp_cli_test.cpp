@@ -4,7 +4,7 @@
 // The force harmonics along the ramp come from the window series ramp_000 .. ramp_124 (0.1 s,
 // 2 Hz of speed each: a longer window's DFT at the mean speed smears the PID-only reference's
 // 3x and 5x chirps and under-reads them by up to 8 dB at 0.5 s). Sensor noise is off in the
-// three scenarios: in 0.1 s windows it alone reads about -10 dB re 1 N at 3x and 5x.
+// ramp scenarios: in 0.1 s windows it alone reads about -10 dB re 1 N at 3x and 5x.
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -81,6 +81,51 @@ TEST(CompoundRamp, RepetitiveControllerAloneOnThreeAndFiveXIsStableAlongTheRamp)
     }
   }
   EXPECT_GT(worst_3x_db, 15.0);
+}
+
+// The same ramp with the RC's low-frequency shelf
+// (config/controllers/compound_paper_a_rc_boost.json, its own theta schedule): 3x and 5x meet the
+// goal from the second window on and 1x all the way; the first window (51 Hz, 1 s after the RC
+// started) holds 3x 29.4 dB below PID only (ambd simulate), against 21.4 dB at 55 Hz without the
+// shelf. The least 5x is 30.4 dB (55 Hz), 1x 51 dB.
+TEST(CompoundRamp, LowBoostedRepetitiveControllerCarriesThreeAndFiveXFromTheSecondWindowOn) {
+  const json pid = simulate("paper_a_pid_ramp");
+  const json plain = simulate("paper_a_compound_ramp_scheduled_rc");
+  const json boost = simulate("paper_a_compound_ramp_scheduled_rc_boost");
+  EXPECT_EQ(boost["final_state"], "compensating");
+  EXPECT_TRUE(boost["supervised"]["fallback_t_s"].is_null());
+  EXPECT_EQ(boost["touchdowns"], 0);
+  EXPECT_EQ(boost["supervised"]["worst_zone"], "A");
+  double least_boost_3x = 1e9;
+  double least_plain_3x = 1e9;
+  for (int w = 0; w < 125; ++w) {
+    char name[16];
+    std::snprintf(name, sizeof name, "ramp_%03d", w);
+    for (const char* o : {"1", "5"}) {
+      EXPECT_LT(force_db(boost, name, o), force_db(pid, name, o) - 30.0) << name << " " << o;
+    }
+    const double r3 = force_db(pid, name, "3") - force_db(boost, name, "3");
+    if (w >= 1) {
+      EXPECT_GT(r3, 30.0) << name;
+    }
+    least_boost_3x = std::min(least_boost_3x, r3);
+    least_plain_3x =
+        std::min(least_plain_3x, force_db(pid, name, "3") - force_db(plain, name, "3"));
+  }
+  EXPECT_GT(least_boost_3x, 29.0);
+  EXPECT_GT(least_boost_3x, least_plain_3x + 7.0);
+}
+
+// At a fixed 200 Hz the shelf costs some of the compound controller's margin (its 3x and 5x learn
+// more slowly there, and its 1x tooth forgets faster), not the goal: 79 / 63 / 65 dB below the
+// scenario's PID window at 1x / 3x / 5x (compound_paper_a.json: 94 / 70 / 69 dB).
+TEST(CompoundRamp, LowBoostedControllerAtTwoHundredHertz) {
+  const json r = simulate("paper_a_compound_rc_boost_200hz");
+  EXPECT_EQ(r["touchdowns"], 0);
+  for (const char* o : {"1", "3", "5"}) {
+    EXPECT_GT(force_db(r, "pid", o) - force_db(r, "final", o), 60.0) << o;
+  }
+  EXPECT_GT(force_db(r, "pid", "1") - force_db(r, "final", "1"), 75.0);
 }
 
 }  // namespace

@@ -167,5 +167,66 @@ TEST(CompoundDesign, LowHarmonicsAtLowSpeedLearnAnOrderOfMagnitudeSlower) {
   EXPECT_LT(std::abs(loop.x(w3_55, 1.0)), std::abs(loop.x(w3_200, 1.0)) / 6.0);
 }
 
+// config/controllers/compound_paper_a_rc_boost.json: the RC with the low-frequency shelf
+// B = (s + 2250)/(s + 1000). B's lag near 1 kHz lowers the small-gain bound from 0.0202 to
+// 0.0142 A/A; the file's gain 0.0071 A/A is again half of it, at every speed (the DC tooth's
+// coefficient depends on the speed, and B raises X below the fundamental as well).
+TEST(CompoundDesign, BoostedRcIsInsideTheSmallGainBoundWithMarginTwo) {
+  const auto c = shipped("config/controllers/compound_paper_a_rc_boost.json");
+  const CompoundController& cc = as_compound(c);
+  EXPECT_NE(cc.rc(0).params().low_boost, 1.0);
+  const RcLoop loop(cc, 1.0, 1.0);
+  for (double speed : {10.0, 50.0, 200.0, 300.0}) {
+    SCOPED_TRACE(speed);
+    EXPECT_LT(loop.worst(1.0, speed), 1.0);
+    EXPECT_LT(loop.worst(1.95, speed), 1.0);
+    double at = 0.0;
+    EXPECT_GT(loop.worst(2.05, speed, &at), 1.0);
+    // Lower than without the shelf (1.1 kHz): B's lag turns X towards 90 deg there.
+    EXPECT_GT(at, 2.0 * std::numbers::pi * 600.0);
+    EXPECT_LT(at, 2.0 * std::numbers::pi * 1000.0);
+  }
+}
+
+TEST(CompoundDesign, BoostedRcStaysStableWithTheStiffnessesTwentyPercentOff) {
+  const auto c = shipped("config/controllers/compound_paper_a_rc_boost.json");
+  for (double kx : {0.8, 1.0, 1.2}) {
+    for (double ki : {0.8, 1.0, 1.2}) {
+      SCOPED_TRACE(testing::Message() << "k_x x " << kx << ", k_i x " << ki);
+      const RcLoop loop(as_compound(c), kx, ki);
+      EXPECT_LT(loop.worst(1.0, 50.0), 1.0);
+      EXPECT_LT(loop.worst(1.0, 200.0), 1.0);
+    }
+  }
+}
+
+// What the shelf buys at low speed and costs at high speed, per harmonic. At 3x of 55 Hz the loop
+// gain |X| is 1.2 times that without it (B = 1.72 there, K 0.70 times) and the 1/e time 0.20 s
+// instead of 0.24 s; 5x of 55 Hz sits above w_b, where B's lag turns X away from 180 deg (0.13 s
+// instead of 0.09 s). At 200 Hz 3x and 5x learn 2.7 / 1.9 times slower (0.058 / 0.036 s). Causal
+// shaping cannot do much better with margin two (Bode: a gain step below 1 kHz costs phase at
+// 1 kHz, where the bound is set); on the ramp the shelf still raises the least 3x reduction from
+// 21 to 29 dB (tests/integration/compound_ramp_cli_test.cpp).
+TEST(CompoundDesign, BoostedRcHasMoreLoopGainAtLowHarmonicsOfLowSpeed) {
+  const auto plain_c = shipped("config/controllers/compound_paper_a.json");
+  const auto boost_c = shipped("config/controllers/compound_paper_a_rc_boost.json");
+  const RcLoop plain(as_compound(plain_c), 1.0, 1.0);
+  const RcLoop boost(as_compound(boost_c), 1.0, 1.0);
+  const double two_pi = 2.0 * std::numbers::pi;
+  const double w3_55 = two_pi * 55.0 * 3;
+  const double w5_55 = two_pi * 55.0 * 5;
+  EXPECT_GT(std::abs(boost.x(w3_55, 1.0)), 1.15 * std::abs(plain.x(w3_55, 1.0)));
+  EXPECT_NEAR(boost.tau_s(w3_55, 55.0), 0.201, 0.005);
+  EXPECT_LT(boost.tau_s(w3_55, 55.0), plain.tau_s(w3_55, 55.0) / 1.15);
+  EXPECT_NEAR(boost.tau_s(w5_55, 55.0), 0.126, 0.005);
+  // 1x of 50 Hz: B = 2.2, the RC's 1x model (with the notch) is 1.5 times stronger.
+  EXPECT_GT(std::abs(boost.x(two_pi * 50.0, 1.0)), 1.45 * std::abs(plain.x(two_pi * 50.0, 1.0)));
+  const double expected_200[3] = {0.041, 0.058, 0.036};
+  for (int k = 0; k < 3; ++k) {
+    const double w = two_pi * 200.0 * (2 * k + 1);
+    EXPECT_NEAR(boost.tau_s(w, 200.0), expected_200[k], 0.002) << "order " << 2 * k + 1;
+  }
+}
+
 }  // namespace
 }  // namespace ambd::control
