@@ -92,5 +92,28 @@ TEST(ThetaScheduleCompoundFile, PointsAreTheEigenvalueScan) {
   }
 }
 
+// The schedule of the controller with the RC's low-frequency shelf (compound_paper_a_rc_boost.json,
+// computed on paper_a_compound_rc_boost_200hz.json): a stable interval at every 5 Hz from 10 to
+// 300 Hz, and its points are that controller's eigenvalue scan.
+TEST(ThetaScheduleCompoundFile, BoostedScheduleCoversTenToThreeHundredHertz) {
+  const auto points = read(config::load_json_file(daemon::resolve_repo_path(
+      "config/supervisor/theta_schedule_paper_a_compound_rc_boost.json")));
+  ASSERT_EQ(points.size(), 59u);
+  EXPECT_DOUBLE_EQ(points.front().speed_hz, 10.0);
+  EXPECT_DOUBLE_EQ(points.back().speed_hz, 300.0);
+  const daemon::HarmonicModel m = daemon::harmonic_model(sim::load_scenario(
+      daemon::resolve_repo_path("config/scenarios/paper_a_compound_rc_boost_200hz.json")));
+  EXPECT_NE(m.design.rc_params.low_boost, 1.0);
+  control::ThetaScanOptions o;
+  o.grid_deg = 10.0;
+  for (const auto& p : points) {
+    if (p.speed_hz != 50.0) continue;
+    const control::ThetaStability t = control::theta_stability(m.plant, m.design, p.speed_hz, o);
+    ASSERT_TRUE(t.found);
+    EXPECT_GT(t.margin_deg, 60.0);
+    EXPECT_NEAR(control::wrap_deg(p.theta_rad * kRadToDeg - t.theta_deg), 0.0, 0.3) << p.speed_hz;
+  }
+}
+
 }  // namespace
 }  // namespace ambd
