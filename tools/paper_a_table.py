@@ -287,6 +287,9 @@ def ramp_table(r, lines):
              "paper_a_compound_ramp_scheduled", "paper_a_pid_ramp"),
             ("compound, scheduled theta, runout 1x calibrated (3x/5x left to the RC)",
              "paper_a_compound_ramp_scheduled_rc", "paper_a_pid_ramp"),
+            ("compound, scheduled theta, runout 1x calibrated, RC with a low-frequency shelf"
+             " (`compound_paper_a_rc_boost.json`)", "paper_a_compound_ramp_scheduled_rc_boost",
+             "paper_a_pid_ramp"),
             ("compound, theta fixed at paper A's -170 deg", "paper_a_compound_ramp_fixed_theta",
              "paper_a_pid_ramp"),
             ("generalized notch", "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz")]
@@ -310,6 +313,20 @@ def ramp_table(r, lines):
                  " RC follows what the calibration misses (and any other 3x or 5x), slowly at low"
                  " speed. Fixed theta: the notch diverges within 0.1 s of switching on and the"
                  " supervisor falls back to PID.")
+    lines.append("")
+    boost = r["paper_a_compound_rc_boost_200hz"]
+    lines.append("The low-frequency shelf (third row, `repetitive.low_boost` 2.25 below 1000 rad/s,"
+                 " `docs/controller.md`) gives the RC more gain at the low harmonics of low speed;"
+                 " the small-gain bound then allows K_rc 0.0071 instead of 0.0101 A/A (the shelf's"
+                 " phase lag near 1 kHz), and its 1x tooth forgets at 0.95. A causal stage cannot"
+                 " buy much: the 1/e time of 3x at 55 Hz falls from 0.24 to 0.20 s, yet the RC"
+                 " follows the ramp's moving target from the second window on. The price is paid at"
+                 " fixed speed: at 200 Hz (`paper_a_compound_rc_boost_200hz.json`) the force is %s dB"
+                 " below PID only at 1x / 3x / 5x, against %s dB with `compound_paper_a.json`, and"
+                 " 3x and 5x learn 2-3 times more slowly there." % (
+                     triple(diff(levels(boost, "pid", "f_x"), levels(boost, "final", "f_x"))),
+                     triple(diff(levels(r["paper_a_compound_200hz"], "pid", "f_x"),
+                                 levels(r["paper_a_compound_200hz"], "final", "f_x")))))
     lines.append("")
 
 
@@ -365,7 +382,8 @@ def main():
              "paper_a_gnf_ramp_50_300hz", "paper_a_pid_ramp_50_300hz",
              "paper_a_compound_ramp_scheduled", "paper_a_compound_ramp_scheduled_rc",
              "paper_a_compound_ramp_fixed_theta",
-             "paper_a_pid_ramp", "model_c_compound_ramp", "model_c_pid_ramp"] + ROBUSTNESS_EXTRA
+             "paper_a_pid_ramp", "model_c_compound_ramp", "model_c_pid_ramp",
+             "paper_a_compound_ramp_scheduled_rc_boost", "paper_a_compound_rc_boost_200hz"] + ROBUSTNESS_EXTRA
     with tempfile.TemporaryDirectory() as tmp:
         r = {n: simulate(ambd, n + ".json", tmp) for n in names}
 
