@@ -147,4 +147,26 @@ TEST(ModelCCompoundCli, ModalNotchGivesEachModeItsOwnPhaseRoom) {
   EXPECT_TRUE(fell_back);
 }
 
+// A real rig is not mirror-symmetric: the modes couple. With the bearings 11 % apart in k_x (and
+// the controller's G_cm designed for neither) the modal notch still converges without a
+// fallback; 1x ends 42 dB below PID only (ambd simulate), limited by G_cm's k_x error.
+TEST(ModelCCompoundCli, ModalNotchConvergesOnAsymmetricBearings) {
+  nlohmann::json s = scenario("exact", 1e-7, "mc_asymmetric");
+  s["plant"]["overrides"] = {{"k_x_A", 2.5e6}, {"k_x_B", 3.1e6}};
+  const nlohmann::json rep = simulate(s);
+  ASSERT_TRUE(rep.at("ok").get<bool>());
+  EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
+  for (const auto& e : rep.at("events")) {
+    EXPECT_NE(e.at("type").get<std::string>(), "fallback_to_pid") << e.dump();
+  }
+  for (const char* axis : {"f_xA", "f_yA", "f_xB", "f_yB"}) {
+    SCOPED_TRACE(axis);
+    EXPECT_LT(level(rep, "final", axis, "1"), level(rep, "pid", axis, "1") - 35.0);
+    EXPECT_LT(level(rep, "conv_039", axis, "1"), level(rep, "pid", axis, "1") - 35.0);
+    for (const char* o : {"3", "5"}) {
+      EXPECT_LT(level(rep, "final", axis, o), level(rep, "pid", axis, o) - 40.0) << o;
+    }
+  }
+}
+
 }  // namespace
