@@ -63,8 +63,8 @@ nlohmann::json simulate(const nlohmann::json& s) {
 }
 
 /// Compensating to the end: no fallback, and every bearing axis's force harmonics far below
-/// the PID's (1x: the PID's 32 dB re 1 N to about -50 dB).
-void expect_converged(const nlohmann::json& rep) {
+/// the PID's (1x by one_x_db: the PID's 32 dB re 1 N to about -50 dB; 3x and 5x by 40 dB).
+void expect_converged(const nlohmann::json& rep, double one_x_db = 60.0) {
   ASSERT_TRUE(rep.at("ok").get<bool>());
   EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
   for (const auto& e : rep.at("events")) {
@@ -72,11 +72,11 @@ void expect_converged(const nlohmann::json& rep) {
   }
   for (const char* axis : {"f_xA", "f_yA", "f_xB", "f_yB"}) {
     SCOPED_TRACE(axis);
-    EXPECT_LT(level(rep, "final", axis, "1"), level(rep, "pid", axis, "1") - 60.0);
+    EXPECT_LT(level(rep, "final", axis, "1"), level(rep, "pid", axis, "1") - one_x_db);
     EXPECT_LT(level(rep, "final", axis, "3"), level(rep, "pid", axis, "3") - 40.0);
     EXPECT_LT(level(rep, "final", axis, "5"), level(rep, "pid", axis, "5") - 40.0);
     // Still converged in the last 50 ms (a slowly growing mode shows here first).
-    EXPECT_LT(level(rep, "conv_039", axis, "1"), level(rep, "pid", axis, "1") - 60.0);
+    EXPECT_LT(level(rep, "conv_039", axis, "1"), level(rep, "pid", axis, "1") - one_x_db);
   }
 }
 
@@ -153,20 +153,7 @@ TEST(ModelCCompoundCli, ModalNotchGivesEachModeItsOwnPhaseRoom) {
 TEST(ModelCCompoundCli, ModalNotchConvergesOnAsymmetricBearings) {
   nlohmann::json s = scenario("exact", 1e-7, "mc_asymmetric");
   s["plant"]["overrides"] = {{"k_x_A", 2.5e6}, {"k_x_B", 3.1e6}};
-  const nlohmann::json rep = simulate(s);
-  ASSERT_TRUE(rep.at("ok").get<bool>());
-  EXPECT_EQ(rep.at("touchdowns").get<int>(), 0);
-  for (const auto& e : rep.at("events")) {
-    EXPECT_NE(e.at("type").get<std::string>(), "fallback_to_pid") << e.dump();
-  }
-  for (const char* axis : {"f_xA", "f_yA", "f_xB", "f_yB"}) {
-    SCOPED_TRACE(axis);
-    EXPECT_LT(level(rep, "final", axis, "1"), level(rep, "pid", axis, "1") - 35.0);
-    EXPECT_LT(level(rep, "conv_039", axis, "1"), level(rep, "pid", axis, "1") - 35.0);
-    for (const char* o : {"3", "5"}) {
-      EXPECT_LT(level(rep, "final", axis, o), level(rep, "pid", axis, o) - 40.0) << o;
-    }
-  }
+  expect_converged(simulate(s), 35.0);
 }
 
 }  // namespace
