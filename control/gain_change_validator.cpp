@@ -41,6 +41,9 @@ GainChangeVerdict validate_gain_change(const SampledAxisPlant& plant, const Harm
   if (!(std::isfinite(speed_hz) && speed_hz > 0.0)) {
     return refuse(v, "values", 0.0, "no analysis at a speed <= 0: change refused");
   }
+  if (change.conical_theta_rad) {
+    return refuse(v, "values", 0.0, "a conical theta needs a modal notch (two bearing planes)");
+  }
   if (!(std::isfinite(d.rc_params.gain_A_per_A) && d.rc_params.gain_A_per_A >= 0.0)) {
     return refuse(v, "values", 0.0, "K_rc must be finite and >= 0");
   }
@@ -56,7 +59,7 @@ GainChangeVerdict validate_gain_change(const SampledAxisPlant& plant, const Harm
     v.gain_bound_A_per_A = rc.bound_small_gain;
     const double allowed = limits.max_gain_fraction * rc.bound_small_gain;
     const double k = d.rc_params.gain_A_per_A;
-    if (k > allowed) {
+    if (limits.gain_bound_decides && k > allowed) {
       return refuse(v, "(32)", allowed / k,
                     format("(32): K_rc %.5g A/A exceeds the sampled small-gain bound %.5g A/A "
                            "(x %.2f allowed) at %.1f Hz by %.0f %% (binding near %.0f Hz)",
@@ -98,6 +101,28 @@ GainChangeVerdict validate_gain_change(const SampledAxisPlant& plant, const Harm
       speed_hz, v.spectral_radius, d.rc_params.gain_A_per_A, v.gain_bound_A_per_A,
       v.first_order_margin_deg);
   return v;
+}
+
+GainChangeVerdict validate_modal_gain_change(std::span<const ModeUnderChange> modes,
+                                             double speed_hz, const GainChange& change,
+                                             const GainChangeLimits& limits) {
+  if (modes.size() != 2) {
+    return refuse({}, "values", 0.0, "a modal check needs the translational and conical modes");
+  }
+  GainChangeLimits modal_limits = limits;
+  modal_limits.gain_bound_decides = false;  // see the header comment
+  GainChangeVerdict least;
+  for (std::size_t k = 0; k < modes.size(); ++k) {
+    GainChange per_mode = change;
+    per_mode.theta_rad = k == 0 ? change.theta_rad : change.conical_theta_rad;
+    per_mode.conical_theta_rad.reset();
+    GainChangeVerdict v =
+        validate_gain_change(modes[k].plant, modes[k].design, speed_hz, per_mode, modal_limits);
+    v.reason = modes[k].name + " mode: " + v.reason;
+    if (!v.accepted) return v;
+    if (k == 0 || v.first_order_margin_deg < least.first_order_margin_deg) least = v;
+  }
+  return least;
 }
 
 }  // namespace ambd::control

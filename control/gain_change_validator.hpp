@@ -15,7 +15,16 @@
 //      refused: the speed measurement and the plant move it).
 // (36) is reported (first-order margin) but does not decide: for the full scheme it disagrees
 // with the eigenvalues (REPORT.md A5), and the schedule is built from the eigenvalues.
+//
+// Two bearing planes with the modal notch (compound_controller.hpp, modal_reduction.hpp): the
+// loop is two independent mode loops, so a change is checked on each mode with that mode's
+// channel at the present speed and its own phase (K_rc and eps are shared), and the first mode
+// that fails decides, named in the reason. There (32) is reported, not decisive: on the conical
+// mode's complex (gyroscopic) channel the small-gain bound is far from the eigenvalues' verdict
+// (model C at 200 Hz: 0.00038 A/A, binding between the RC's teeth next to the conical forward
+// whirl, while the shipped 0.005 A/A has every eigenvalue inside: docs/stability.md).
 #include <optional>
+#include <span>
 #include <string>
 
 #include "control/harmonic_loop_model.hpp"
@@ -26,10 +35,13 @@ struct GainChange {
   std::optional<double> rc_gain_A_per_A;
   std::optional<double> theta_rad;
   std::optional<double> eps_rad_s;
+  /// A modal notch's conical phase (validate_modal_gain_change only).
+  std::optional<double> conical_theta_rad;
 };
 
 struct GainChangeLimits {
   double max_gain_fraction = 1.0;  ///< of the small-gain bound (32)
+  bool gain_bound_decides = true;  ///< false: (32) is computed and reported only
   double theta_margin_deg = 5.0;   ///< theta -+ this must be stable too
   HarmonicModelOptions model;
 };
@@ -48,9 +60,27 @@ struct GainChangeVerdict {
 };
 
 /// present: the running design (its theta, eps, K_rc); the change replaces what it sets.
+/// A change with a conical theta is refused ("values"): one plane has no conical mode.
 [[nodiscard]] GainChangeVerdict validate_gain_change(const SampledAxisPlant& plant,
                                                      const HarmonicDesign& present, double speed_hz,
                                                      const GainChange& change,
                                                      const GainChangeLimits& limits = {});
+
+/// One rotor mode as a change is checked on it: its channel at the present speed and the
+/// running design as the mode sees it (modal_harmonic_design).
+struct ModeUnderChange {
+  std::string name;  ///< "translational", "conical"
+  SampledAxisPlant plant;
+  HarmonicDesign design;
+};
+
+/// modes: translational first, then conical. theta_rad changes the translational phase,
+/// conical_theta_rad the conical one. Accepted if every mode accepts (the verdict is then the
+/// mode with the smaller (36) margin's); otherwise the first mode's refusal, its reason prefixed
+/// with the mode's name.
+[[nodiscard]] GainChangeVerdict validate_modal_gain_change(std::span<const ModeUnderChange> modes,
+                                                           double speed_hz,
+                                                           const GainChange& change,
+                                                           const GainChangeLimits& limits = {});
 
 }  // namespace ambd::control

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -98,6 +100,9 @@ TEST(GainChangeValidator, RefusesUnusableValues) {
   c.theta_rad = std::numeric_limits<double>::infinity();
   EXPECT_EQ(check(c).condition, "values");
   EXPECT_EQ(check({}, 0.0).condition, "values");
+  c = {};
+  c.conical_theta_rad = 0.5;  // one plane has no conical mode
+  EXPECT_EQ(check(c).condition, "values");
 }
 
 TEST(GainChangeValidator, EpsChangeIsCheckedByTheEigenvalues) {
@@ -108,6 +113,53 @@ TEST(GainChangeValidator, EpsChangeIsCheckedByTheEigenvalues) {
   const GainChangeVerdict v = check(c);
   EXPECT_TRUE(v.accepted) << v.reason;
   EXPECT_GT(v.first_order_margin_deg, 0.0);
+}
+
+// Model C's modal notch (compound_paper_a_rotor.json): each phase is checked on its own mode's
+// loop at the present speed. At 200 Hz the eigenvalue intervals are translational [-189.5, -18.8]
+// and conical [-47.7, 95.1] deg (docs/stability.md).
+std::vector<ModeUnderChange> model_c_modes(double speed_hz) {
+  static const daemon::HarmonicModel m = daemon::harmonic_model(sim::load_scenario(
+      daemon::resolve_repo_path("config/scenarios/model_c_compound_200hz.json")));
+  std::vector<ModeUnderChange> modes;
+  for (const daemon::HarmonicMode& mode : m.modes) {
+    modes.push_back({mode.name, mode.plant_at(speed_hz), mode.design});
+  }
+  return modes;
+}
+
+TEST(GainChangeValidator, ModalNotchPhasesAreCheckedOnTheirOwnModes) {
+  const std::vector<ModeUnderChange> modes = model_c_modes(200.0);
+  ASSERT_EQ(modes.size(), 2u);
+  EXPECT_TRUE(validate_modal_gain_change(modes, 200.0, {}).accepted);
+  GainChange c;
+  c.theta_rad = -60.0 * kRad;
+  c.conical_theta_rad = 60.0 * kRad;
+  const GainChangeVerdict ok = validate_modal_gain_change(modes, 200.0, c);
+  EXPECT_TRUE(ok.accepted) << ok.reason;
+  // A conical phase that the translational mode would take is refused on the conical mode.
+  c.conical_theta_rad = -100.0 * kRad;
+  GainChangeVerdict v = validate_modal_gain_change(modes, 200.0, c);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_EQ(v.condition, "eigenvalues");
+  EXPECT_EQ(v.reason.rfind("conical mode: ", 0), 0u) << v.reason;
+  // And the other way round.
+  c.theta_rad = 30.0 * kRad;
+  c.conical_theta_rad.reset();
+  v = validate_modal_gain_change(modes, 200.0, c);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_EQ(v.reason.rfind("translational mode: ", 0), 0u) << v.reason;
+  // Near the conical edge: stable, but not 5 deg inside.
+  c = {};
+  c.conical_theta_rad = 93.0 * kRad;
+  EXPECT_EQ(validate_modal_gain_change(modes, 200.0, c).condition, "theta margin");
+  // K_rc: the eigenvalues decide ((32) is far too conservative on the conical channel).
+  c = {};
+  c.rc_gain_A_per_A = 0.05;
+  v = validate_modal_gain_change(modes, 200.0, c);
+  EXPECT_FALSE(v.accepted);
+  EXPECT_EQ(v.condition, "eigenvalues") << v.reason;
+  EXPECT_EQ(validate_modal_gain_change(std::span(modes).first(1), 200.0, {}).condition, "values");
 }
 
 }  // namespace
