@@ -122,7 +122,17 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
       c.duration_s = r.number("duration_s", config::Range{1e-3, 600.0});
     } else {
       c.kind = CommandKind::kSetNotchTheta;
-      c.theta_rad = r.number("theta_deg", config::Range{-360.0, 360.0}) * std::numbers::pi / 180.0;
+      constexpr config::Range kTurn{-360.0, 360.0};
+      if (r.has("theta_deg")) c.theta_rad = r.number("theta_deg", kTurn) * std::numbers::pi / 180.0;
+      if (r.has("conical_theta_deg")) {
+        if (!compensation->has_conical_notch()) {
+          r.fail("conical_theta_deg", "needs a controller with a modal notch (two bearing planes)");
+        }
+        c.conical_theta_rad = r.number("conical_theta_deg", kTurn) * std::numbers::pi / 180.0;
+      }
+      if (!c.theta_rad && !c.conical_theta_rad) {
+        r.fail("command", "set_notch_theta needs theta_deg, conical_theta_deg or both");
+      }
     }
   } else if (c.name == "levitate" || c.name == "land") {
     c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;

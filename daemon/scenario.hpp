@@ -53,9 +53,10 @@ struct TimedCommand {
   double value_m = 0.0;      ///< reference
   double amplitude_m = 0.0;  ///< reference_sine
   double frequency_hz = 0.0;
-  double duration_s = 0.0;                                 ///< calibrate_runout
-  double theta_rad = 0.0;                                  ///< set_notch_theta
-  double speed_hz = 0.0;                                   ///< set_speed
+  double duration_s = 0.0;                  ///< calibrate_runout
+  std::optional<double> theta_rad;          ///< set_notch_theta (and/or conical_theta_rad)
+  std::optional<double> conical_theta_rad;  ///< set_notch_theta, a modal notch's conical phase
+  double speed_hz = 0.0;                    ///< set_speed
   control::StiffnessIdentificationRequest identification;  ///< identify_stiffness
 };
 

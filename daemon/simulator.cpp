@@ -208,10 +208,18 @@ SimulationResult run_scenario(Scenario& s) {
           e.detail["accepted"] = compensation->start_runout_calibration();
           if (e.detail["accepted"].get<bool>()) calibration_end_s = t + c.duration_s;
           break;
-        case CommandKind::kSetNotchTheta:
-          e.detail["theta_deg"] = c.theta_rad * 180.0 / std::numbers::pi;
-          e.detail["accepted"] = compensation->set_notch_theta(c.theta_rad);
-          break;
+        case CommandKind::kSetNotchTheta: {
+          bool accepted = true;
+          if (c.theta_rad) {
+            e.detail["theta_deg"] = *c.theta_rad * 180.0 / std::numbers::pi;
+            accepted = compensation->set_notch_theta(*c.theta_rad);
+          }
+          if (c.conical_theta_rad) {
+            e.detail["conical_theta_deg"] = *c.conical_theta_rad * 180.0 / std::numbers::pi;
+            accepted = compensation->set_conical_notch_theta(*c.conical_theta_rad) && accepted;
+          }
+          e.detail["accepted"] = accepted;
+        } break;
         case CommandKind::kIdentifyStiffness:  // the loader checked the controller
           e.detail["accepted"] = identification->start_stiffness_identification(c.identification);
           break;

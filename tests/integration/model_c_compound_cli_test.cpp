@@ -156,4 +156,43 @@ TEST(ModelCCompoundCli, ModalNotchConvergesOnAsymmetricBearings) {
   expect_converged(simulate(s), 35.0);
 }
 
+// The scenario command set_notch_theta moves the conical phase of a modal notch on its own:
+// set outside the conical mode's stable interval at 200 Hz ([-47.7, 95.1] deg, docs/stability.md)
+// the conical loop diverges and the controller falls back to PID; on a one-plane controller the
+// key is refused at load with the reason.
+TEST(ModelCCompoundCli, SetNotchThetaMovesTheConicalPhase) {
+  nlohmann::json s = scenario("exact", 1e-7, "mc_set_conical");
+  s["commands"].push_back(
+      {{"t_s", 7.0}, {"command", "set_notch_theta"}, {"conical_theta_deg", 160}});
+  const nlohmann::json rep = simulate(s);
+  bool fell_back = false;
+  bool accepted = false;
+  for (const auto& e : rep.at("events")) {
+    const std::string type = e.at("type").get<std::string>();
+    fell_back = fell_back || (type == "fallback_to_pid" && e.at("t_s").get<double>() > 7.0);
+    if (e.value("command", "") == "set_notch_theta") {
+      accepted = e.at("accepted").get<bool>();
+      EXPECT_DOUBLE_EQ(e.at("conical_theta_deg").get<double>(), 160.0);
+      EXPECT_FALSE(e.contains("theta_deg"));
+    }
+  }
+  EXPECT_TRUE(accepted);
+  EXPECT_TRUE(fell_back);
+
+  nlohmann::json one_plane = ambd::test::read_json_file(
+      ambd::test::repo_path("config/scenarios/paper_a_compound_250hz.json"));
+  one_plane["name"] = "a_conical";
+  one_plane["controller"] = ambd::test::repo_path(one_plane.at("controller").get<std::string>());
+  one_plane["plant"]["params"] =
+      ambd::test::repo_path(one_plane.at("plant").at("params").get<std::string>());
+  for (auto& c : one_plane["commands"]) {
+    if (c.at("command") == "set_notch_theta") c["conical_theta_deg"] = 30;
+  }
+  const fs::path sp = temp_path("a_conical_scenario.json");
+  ambd::test::write_json_file(sp, one_plane);
+  const ambd::test::CliRun r = ambd::test::run_ambd("simulate " + sp.string() + " --quiet");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("needs a controller with a modal notch"), std::string::npos) << r.output;
+}
+
 }  // namespace
