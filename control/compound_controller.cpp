@@ -426,8 +426,7 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
 
   const double limit = params_.pid.output_limit_A;
   for (std::size_t a = 0; a < kMaxAxes; ++a) {
-    double v = a < n ? std::clamp(u[a], -limit, limit) : 0.0;
-    if (!std::isfinite(v)) v = pid_.axis(a).output_A() + pid_.bias_A()[a];
+    const double v = a < n ? pid_.bounded_command(a, u[a], limit) : 0.0;
     current_ref_A[a] = v;
     last_command_A_[a] = v;
     harmonic_A_[a] = active && a < n ? v - u_pid[a] : 0.0;

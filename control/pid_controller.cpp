@@ -1,5 +1,6 @@
 #include "control/pid_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -51,6 +52,11 @@ void PidController::reset() noexcept {
 
 void PidController::track(const AxisArray& current_A) noexcept {
   for (std::size_t a = 0; a < axes_; ++a) pids_[a].track(current_A[a] - bias_A_[a]);
+}
+
+double PidController::bounded_command(std::size_t a, double u_A, double limit_A) const noexcept {
+  const double v = std::clamp(u_A, -limit_A, limit_A);
+  return std::isfinite(v) ? v : pids_[a].output_A() + bias_A_[a];
 }
 
 bool PidController::set_bias(const AxisArray& bias_A) noexcept {

@@ -44,6 +44,10 @@ class PidController final : public Controller, public LinearisableController {
   [[nodiscard]] const AxisArray& bias_A() const noexcept { return bias_A_; }
   /// Axis a < axes().
   [[nodiscard]] const Pid& axis(std::size_t a) const noexcept { return pids_[a]; }
+  /// Real-time safe: the command a controller built on this PID sends for axis a < axes():
+  /// u_A clamped to +-limit_A (an infinite u_A to the limit), and for a NaN the PID's own last
+  /// command (its output and bias), so that nothing non-finite leaves.
+  [[nodiscard]] double bounded_command(std::size_t a, double u_A, double limit_A) const noexcept;
   /// Analysis time: the discrete law of axis a at omega (Pid::frequency_response).
   [[nodiscard]] std::complex<double> axis_response(std::size_t a,
                                                    double omega_rad_s) const override {

@@ -27,6 +27,13 @@ json simulate(const std::string& name) {
   return read_json_file(out);
 }
 
+/// Compensating at the end, never fallen back, never touched down.
+void expect_compensating_throughout(const json& r) {
+  EXPECT_EQ(r["final_state"], "compensating");
+  EXPECT_TRUE(r["supervised"]["fallback_t_s"].is_null());
+  EXPECT_EQ(r["touchdowns"], 0);
+}
+
 std::string ramp_window(int w) {
   char name[16];
   std::snprintf(name, sizeof name, "ramp_%03d", w);
@@ -70,9 +77,7 @@ TEST(CompoundRamp, ScheduledThetaCompensatesAlongTheRampFixedThetaFallsBack) {
 TEST(CompoundRamp, RepetitiveControllerAloneOnThreeAndFiveXIsStableAlongTheRamp) {
   const json pid = simulate("paper_a_pid_ramp");
   const json rc = simulate("paper_a_compound_ramp_scheduled_rc");
-  EXPECT_EQ(rc["final_state"], "compensating");
-  EXPECT_TRUE(rc["supervised"]["fallback_t_s"].is_null());
-  EXPECT_EQ(rc["touchdowns"], 0);
+  expect_compensating_throughout(rc);
   double worst_3x_db = 1e9;
   for (int w = 0; w < 125; ++w) {
     const std::string name = ramp_window(w);
@@ -98,9 +103,7 @@ TEST(CompoundRamp, LowBoostedRepetitiveControllerCarriesThreeAndFiveXFromTheSeco
   const json pid = simulate("paper_a_pid_ramp");
   const json plain = simulate("paper_a_compound_ramp_scheduled_rc");
   const json boost = simulate("paper_a_compound_ramp_scheduled_rc_boost");
-  EXPECT_EQ(boost["final_state"], "compensating");
-  EXPECT_TRUE(boost["supervised"]["fallback_t_s"].is_null());
-  EXPECT_EQ(boost["touchdowns"], 0);
+  expect_compensating_throughout(boost);
   EXPECT_EQ(boost["supervised"]["worst_zone"], "A");
   double least_boost_3x = 1e9;
   double least_plain_3x = 1e9;
@@ -141,9 +144,7 @@ TEST(CompoundRamp, LowBoostedControllerAtTwoHundredHertz) {
 TEST(CompoundRamp, ModelCWithBothNotchPhasesScheduledCompensatesAlongTheRamp) {
   const json pid = simulate("model_c_pid_ramp");
   const json comp = simulate("model_c_compound_ramp");
-  EXPECT_EQ(comp["final_state"], "compensating");
-  EXPECT_TRUE(comp["supervised"]["fallback_t_s"].is_null());
-  EXPECT_EQ(comp["touchdowns"], 0);
+  expect_compensating_throughout(comp);
   for (int w = 0; w < 90; ++w) {
     const std::string name = ramp_window(w);
     for (const char* axis : {"f_xA", "f_yA", "f_xB", "f_yB"}) {

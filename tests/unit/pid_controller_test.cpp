@@ -69,6 +69,21 @@ TEST(PidController, SameGainsResetAndTrack) {
   EXPECT_EQ(controller.axis(1).output_A(), 0.0);
 }
 
+TEST(PidController, BoundedCommandClampsAndReplacesNonFiniteByThePidsOwn) {
+  PidController c(2, gains(1000.0), kTs);
+  ASSERT_TRUE(c.set_bias({0.5, -0.25, 0.0, 0.0}));
+  Measurement m;
+  m.displacement_m = {1e-4, -2e-4, 0.0, 0.0};
+  AxisArray out{};
+  c.step(m, AxisArray{}, out);
+  EXPECT_DOUBLE_EQ(c.bounded_command(0, 0.3, 1.0), 0.3);
+  EXPECT_DOUBLE_EQ(c.bounded_command(0, 7.0, 1.0), 1.0);
+  EXPECT_DOUBLE_EQ(c.bounded_command(1, -7.0, 1.0), -1.0);
+  EXPECT_DOUBLE_EQ(c.bounded_command(0, std::nan(""), 1.0), out[0]);
+  EXPECT_DOUBLE_EQ(c.bounded_command(1, std::nan(""), 1.0), out[1]);
+  EXPECT_DOUBLE_EQ(c.bounded_command(1, -HUGE_VAL, 1.0), -1.0);  // clamped, as any overflow
+}
+
 TEST(PidController, SetGainsPerAxisAndValidation) {
   PidController controller(2, gains(2e4), kTs);
   EXPECT_TRUE(controller.set_gains(1, gains(4e4)));
