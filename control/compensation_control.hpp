@@ -47,6 +47,12 @@ class CompensationControl {
   virtual bool start_runout_calibration() noexcept = 0;
   /// Ends it: the estimate becomes the runout table. False if none was running.
   virtual bool finish_runout_calibration() noexcept = 0;
+  /// Drops a running calibration (the rotor left the slow roll it needs): the table in use
+  /// stays as it was.
+  virtual void abort_runout_calibration() noexcept = 0;
+  /// Installs a stored table (a per-rotor file, config runout.table) with the same axes and
+  /// orders as the controller's; false (nothing changed) otherwise.
+  virtual bool load_runout_table(const RunoutTable& table) noexcept = 0;
   /// The runout table in use (valid() false before a calibration or a load).
   [[nodiscard]] virtual const RunoutTable& runout_table() const noexcept = 0;
 

@@ -65,8 +65,7 @@ CompoundController::CompoundController(const CompoundControllerParams& params)
            RepetitiveController(params.rc), RepetitiveController(params.rc)},
       gcms_{StiffnessCompensation(params.gcm), StiffnessCompensation(params.gcm),
             StiffnessCompensation(params.gcm), StiffnessCompensation(params.gcm)},
-      table_(params.axes, params.runout_orders),
-      estimator_(params.calibration, table_) {
+      runout_(params.axes, params.runout_orders, params.calibration) {
   if (params.mass_kg > 0.0) identifier_.emplace(params.dt_s, params.mass_kg);
   if (!pid_.set_bias(params.bias_A)) throw std::invalid_argument("CompoundController: bias_A");
   if (params.modal_notch) (void)notches_[1].set_theta(params.conical_theta_rad);
@@ -89,10 +88,9 @@ void CompoundController::reset() noexcept {
   reset_parts();
   for (RepetitiveController& r : rcs_) r.reset();
   for (NotchDivergenceMonitor& m : monitors_) m.reset();
-  estimator_.reset();
+  runout_.reset();
   if (identifier_) identifier_->abort();
   id_status_.running = false;
-  calibrating_ = false;
   fell_back_ = false;
   suspended_ = false;
   compensating_ = params_.compensating_at_start;
@@ -125,7 +123,7 @@ void CompoundController::rebase_pid() noexcept {
 }
 
 bool CompoundController::enable_compensation() noexcept {
-  if (calibrating_ || identifying()) return false;
+  if (runout_.calibrating() || identifying()) return false;
   if (!compensating_) {
     reset_parts();
     compensating_ = true;
@@ -156,29 +154,21 @@ void CompoundController::fade_compensation(double weight) noexcept {
 }
 
 bool CompoundController::start_runout_calibration() noexcept {
-  if (table_.order_count() == 0 || identifying()) return false;
+  if (runout_.table().order_count() == 0 || identifying()) return false;
   disable_compensation();
-  estimator_.reset();
-  calibrating_ = true;
-  return true;
+  return runout_.start();
 }
 
 bool CompoundController::finish_runout_calibration() noexcept {
-  if (!calibrating_) return false;
-  table_ = estimator_.revolution_average();
-  table_.set_valid(true);
-  calibrating_ = false;
-  return true;
+  return runout_.finish();
+}
+
+void CompoundController::abort_runout_calibration() noexcept {
+  runout_.reset();
 }
 
 bool CompoundController::load_runout_table(const RunoutTable& table) noexcept {
-  if (table.axes() != table_.axes() || table.order_count() != table_.order_count()) return false;
-  for (std::size_t i = 0; i < table.order_count(); ++i) {
-    if (table.order(i) != table_.order(i)) return false;
-  }
-  table_ = table;
-  table_.set_valid(true);
-  return true;
+  return runout_.load(table);
 }
 
 bool CompoundController::set_notch_theta(double theta_rad) noexcept {
@@ -221,7 +211,7 @@ std::string_view CompoundController::stiffness_identification_problem(
 
 bool CompoundController::start_stiffness_identification(
     const StiffnessIdentificationRequest& request) noexcept {
-  if (calibrating_ || !stiffness_identification_problem(request).empty()) return false;
+  if (runout_.calibrating() || !stiffness_identification_problem(request).empty()) return false;
   disable_compensation();
   if (!identifier_->start(request.signal, params_.axes)) return false;
   id_request_ = request;
@@ -272,8 +262,8 @@ CompensationStatus CompoundController::compensation_status() const noexcept {
   CompensationStatus s;
   s.compensating = compensating_;
   s.suspended = compensating_ && suspended_;
-  s.calibrating = calibrating_;
-  s.runout_valid = table_.valid();
+  s.calibrating = runout_.calibrating();
+  s.runout_valid = runout_.table().valid();
   s.diverged = diverged();
   s.fell_back = fell_back_;
   return s;
@@ -310,11 +300,11 @@ void CompoundController::step(const Measurement& measurement, const AxisArray& p
   history_next_ = (history_next_ + 1) % kHistory;
   Measurement seen = measurement;  // what the PID is given
   AxisArray& d = seen.displacement_m;
-  if (calibrating_) {
-    estimator_.step(angle, measurement.displacement_m, d);
-  } else if (active && parts.runout && table_.valid()) {
+  if (runout_.calibrating()) {
+    runout_.calibrate(angle, measurement.displacement_m, d);
+  } else if (active && parts.runout && runout_.table().valid()) {
     AxisArray r;
-    table_.evaluate(rotor, r);
+    runout_.table().evaluate(rotor, r);
     for (std::size_t a = 0; a < n; ++a) d[a] -= r[a];
   }
 

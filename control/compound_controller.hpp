@@ -84,6 +84,7 @@
 #include "control/pid_controller.hpp"
 #include "control/repetitive_controller.hpp"
 #include "control/runout_calibration.hpp"
+#include "control/runout_session.hpp"
 #include "control/stiffness_compensation.hpp"
 #include "control/stiffness_identification.hpp"
 #include "control/stiffness_identification_control.hpp"
@@ -165,9 +166,11 @@ class CompoundController final : public Controller,
   void drop_to_pid() noexcept { disable_compensation(); }
   bool start_runout_calibration() noexcept override;
   bool finish_runout_calibration() noexcept override;
-  [[nodiscard]] const RunoutTable& runout_table() const noexcept override { return table_; }
-  /// Real-time safe: installs a stored table (same axes and orders). False otherwise.
-  bool load_runout_table(const RunoutTable& table) noexcept;
+  void abort_runout_calibration() noexcept override;
+  [[nodiscard]] const RunoutTable& runout_table() const noexcept override {
+    return runout_.table();
+  }
+  bool load_runout_table(const RunoutTable& table) noexcept override;
   bool set_notch_theta(double theta_rad) noexcept override;
   [[nodiscard]] bool has_conical_notch() const noexcept override { return params_.modal_notch; }
   /// Real-time safe: the conical notch's phase (modal_notch only); false otherwise or if not
@@ -229,8 +232,7 @@ class CompoundController final : public Controller,
   std::array<NotchDivergenceMonitor, kMaxPlanes> monitors_;
   std::array<RepetitiveController, kMaxAxes> rcs_;
   std::array<StiffnessCompensation, kMaxAxes> gcms_;
-  RunoutTable table_;
-  RunoutEstimator estimator_;
+  RunoutSession runout_;
   std::optional<StiffnessIdentifier> identifier_;  // with params.mass_kg > 0
   StiffnessIdentificationRequest id_request_;
   StiffnessIdentificationStatus id_status_;
@@ -243,7 +245,6 @@ class CompoundController final : public Controller,
   std::uint64_t rc_delay_samples_ = 0;
   std::uint64_t rc_ramp_samples_ = 0;
   std::uint64_t rc_ramp_count_ = 0;
-  bool calibrating_ = false;
   bool fell_back_ = false;
   AxisArray last_command_A_{};
   AxisArray harmonic_A_{};  // the last command minus the PID's part of it

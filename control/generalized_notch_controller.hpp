@@ -83,11 +83,11 @@ class GeneralizedNotchController final : public Controller, public CompensationC
   void fade_compensation(double weight) noexcept override;
   bool start_runout_calibration() noexcept override;
   bool finish_runout_calibration() noexcept override;
+  void abort_runout_calibration() noexcept override { runout_.reset(); }
   [[nodiscard]] const RunoutTable& runout_table() const noexcept override {
     return runout_.table();
   }
-  /// Real-time safe: installs a stored table (same axes and orders). False otherwise.
-  bool load_runout_table(const RunoutTable& table) noexcept;
+  bool load_runout_table(const RunoutTable& table) noexcept override;
   bool set_notch_theta(double theta_rad) noexcept override;
   [[nodiscard]] CompensationStatus compensation_status() const noexcept override;
 

@@ -16,6 +16,7 @@
 #include "daemon/generalized_notch_factory.hpp"
 #include "daemon/plant_factory.hpp"
 #include "daemon/plant_params.hpp"
+#include "daemon/runout_table_json.hpp"
 
 namespace ambd::config {
 namespace {
@@ -65,45 +66,6 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // Reports a part's own parameter check at the section that configured it.
 void check_part(ObjectReader& r, std::string_view problem) {
   if (!problem.empty()) r.fail_here(std::string(problem));
-}
-
-// {"rotor": "...", "per_axis": [[{"order", "amplitude_m", "phase_deg"}, ...], ...]}: the runout
-// of every axis in the plant's form amplitude sin(order angle + phase), as a calibration reports
-// it. Every configured order must be listed once per axis.
-control::RunoutTable read_runout_table(ObjectReader& r, const control::RunoutTable& layout) {
-  control::RunoutTable table = layout;
-  (void)r.string("rotor", "");
-  (void)r.string("description", "");
-  if (r.has("source")) (void)r.raw("source");
-  auto per_axis = r.array("per_axis");
-  if (per_axis.size() != layout.axes()) {
-    per_axis.fail_here("must list the runout of every axis (" + std::to_string(layout.axes()) +
-                       "), got " + std::to_string(per_axis.size()));
-  }
-  const nlohmann::json& lists = r.value().at("per_axis");
-  for (std::size_t a = 0; a < layout.axes(); ++a) {
-    ArrayReader harmonics(r.source(), lists.at(a), r.pointer() + "/per_axis/" + std::to_string(a));
-    if (harmonics.size() != layout.order_count()) {
-      harmonics.fail_here("must list each configured runout order once (" +
-                          std::to_string(layout.order_count()) + "), got " +
-                          std::to_string(harmonics.size()));
-    }
-    std::vector<bool> seen(layout.order_count(), false);
-    for (std::size_t k = 0; k < harmonics.size(); ++k) {
-      ObjectReader h = harmonics.object(k);
-      const int order = static_cast<int>(h.integer("order", 1, control::kMaxRunoutOrder));
-      const std::size_t i = layout.index_of(order);
-      if (i == layout.order_count()) h.fail("order", "is not one of the configured runout orders");
-      if (seen[i]) h.fail("order", "is listed twice");
-      seen[i] = true;
-      const double amplitude = h.number("amplitude_m", Range{0.0, 1e-3});
-      const double phase = h.number("phase_deg", Range{-360.0, 360.0});
-      h.finish();
-      (void)table.set_sine(a, i, amplitude, phase * kDegToRad);
-    }
-  }
-  table.set_valid(true);
-  return table;
 }
 
 std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::size_t axes,
@@ -202,23 +164,7 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
   }
 
   p.calibration.dt_s = dt_s;
-  std::optional<ObjectReader> runout = section.optional_object("runout");
-  if (runout) {
-    p.runout_orders.clear();
-    auto orders = runout->array("orders");
-    for (std::size_t i = 0; i < orders.size(); ++i) {
-      p.runout_orders.push_back(static_cast<int>(orders.integer(i, 1, control::kMaxRunoutOrder)));
-      for (std::size_t j = 0; j < i; ++j) {
-        if (p.runout_orders[j] == p.runout_orders[i]) orders.fail(i, "is listed twice");
-      }
-    }
-    if (orders.size() > control::kMaxRunoutOrders) orders.fail_here("at most 8 orders");
-    p.calibration.eps_rad_s =
-        runout->number("calibration_eps_rad_s", p.calibration.eps_rad_s, kPositive);
-    p.calibration.theta_rad =
-        runout->number("calibration_theta_deg", 180.0, Range{-360.0, 360.0}) * kDegToRad;
-    check_part(*runout, control::runout_estimator_problem(p.calibration));
-  }
+  std::optional<ObjectReader> runout = read_runout_section(section, p.runout_orders, p.calibration);
 
   p.monitor.dt_s = dt_s;
   // A saturated limit cycle holds the estimate still (no drift growth): the amplitude trip
@@ -246,21 +192,7 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
   p.compensating_at_start = section.boolean("compensating_at_start", false);
 
   auto controller = std::make_unique<control::CompoundController>(p);
-  if (runout && runout->has("table")) {
-    const nlohmann::json& value = runout->raw("table");
-    // Inline, or the path of a stored per-rotor table.
-    if (value.is_string()) {
-      const JsonSource tsrc = load_json_file(daemon::resolve_repo_path(value.get<std::string>()));
-      ObjectReader t(tsrc, tsrc.root, "");
-      (void)controller->load_runout_table(read_runout_table(t, controller->runout_table()));
-      t.finish();
-    } else {
-      ObjectReader t(runout->source(), value, runout->pointer() + "/table");
-      (void)controller->load_runout_table(read_runout_table(t, controller->runout_table()));
-      t.finish();
-    }
-  }
-  if (runout) runout->finish();
+  load_configured_runout_table(runout, *controller);
   return controller;
 }
 

@@ -87,6 +87,11 @@ DaemonConfig load_daemon_config(const std::string& path) {
         san->integer("stuck_samples", c.loop.sanity.stuck_samples, 0, 1000000));
     san->finish();
   }
+  if (auto rc = root.optional_object("runout_calibration")) {
+    c.loop.runout.max_speed_hz =
+        rc->number("max_speed_hz", c.loop.runout.max_speed_hz, {0.1, 100.0});
+    rc->finish();
+  }
   if (root.has("duration_s")) c.duration_s = root.number("duration_s", config::kPositive);
   if (auto fi = root.optional_object("fault_injection")) {
     c.fault_injection_enabled = fi->boolean("enabled", false);

@@ -78,6 +78,13 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
     case LoopEvent::Kind::kReply:
       log(e.reply.accepted ? kInfo : kWarning, "command " + supervisor::to_string(e.reply));
       return;
+    case LoopEvent::Kind::kRunoutCalibrated:
+      log(kInfo, "runout calibrated at " + std::to_string(e.value) + " Hz");
+      return;
+    case LoopEvent::Kind::kRunoutCalibrationAborted:
+      log(kWarning, "runout calibration dropped: the supervisor went to " +
+                        std::string(supervisor::to_string(static_cast<State>(e.value))));
+      return;
     case LoopEvent::Kind::kNotice:
       // Overruns can come in bursts on a loaded machine: log the first few, count the rest.
       if (e.notice == LoopNotice::kOverrun && ++overruns_logged > 10) return;
@@ -130,6 +137,22 @@ int run_daemon(const RunOptions& options) {
                   [](const sim::TimedCommand& c) { return c.kind == sim::CommandKind::kLevitate; });
   std::size_t next_script_command = 0;
 
+  // The rotor's calibrated runout, if it was calibrated before (a corrupt or mismatched file
+  // stops the start, exit 2). Over a config's runout.table: it was measured on this rig.
+  auto* compensation = dynamic_cast<control::CompensationControl*>(cfg.controller.get());
+  if (compensation != nullptr && compensation->runout_table().order_count() > 0) {
+    if (auto stored = records.stored_runout(compensation->runout_table())) {
+      (void)compensation->load_runout_table(*stored);
+      log(kInfo, "runout: " + records.runout_path().string() + " loaded");
+    } else {
+      log(kInfo, "runout: no stored table for this rotor (" + records.runout_path().string() +
+                     (compensation->runout_table().valid() ? "), the config's table in use"
+                                                           : "); calibrate_runout at a slow roll"));
+    }
+  }
+  const std::vector<std::string> axis_names(cfg.plant->axis_names().begin(),
+                                            cfg.plant->axis_names().end());
+
   SimRigConfig rig_config;
   rig_config.spin_for_loop_faults = true;
   rig_config.delay_samples = cfg.computation_delay_samples;
@@ -145,8 +168,9 @@ int run_daemon(const RunOptions& options) {
   auto events = std::make_unique<EventQueue>();
   auto telemetry = std::make_unique<TelemetryRing>();
   auto status_box = std::make_unique<StatusBox>();
+  auto runout_box = std::make_unique<RunoutBox>();
   RtLoop loop(rig, *cfg.controller, supervisor, cfg.loop,
-              LoopChannels{*commands, *events, *telemetry, *status_box});
+              LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread, the RT
   // one included, inherits the blocked mask, so no handler ever runs on the RT thread.
@@ -190,6 +214,19 @@ int run_daemon(const RunOptions& options) {
   LoopStatus status{};
   const timespec poll{0, 20'000'000};  // 20 ms
 
+  // A finished calibration's table is stored with its event; the rest go to the records as
+  // they come.
+  auto drain_event = [&](const LoopEvent& e) {
+    control::RunoutTable table;
+    if (e.kind == LoopEvent::Kind::kRunoutCalibrated && runout_box->try_read(table)) {
+      if (records.record_runout_calibration(e, table, axis_names)) {
+        log(kInfo, "runout: stored in " + records.runout_path().string());
+      }
+    } else {
+      records.on_event(e);
+    }
+  };
+
   auto begin_shutdown = [&](const std::string& why) {
     shutting_down = true;
     shutdown_at = Clock::now();
@@ -207,7 +244,7 @@ int run_daemon(const RunOptions& options) {
     LoopEvent e;
     while (events->try_pop(e)) {
       log_event(e, overruns_logged);
-      records.on_event(e);
+      drain_event(e);
     }
     TelemetryRecord rec;
     while (telemetry->try_pop(rec)) records.on_telemetry(rec);
@@ -262,7 +299,7 @@ int run_daemon(const RunOptions& options) {
   LoopEvent e;
   while (events->try_pop(e)) {
     log_event(e, overruns_logged);
-    records.on_event(e);
+    drain_event(e);
   }
   TelemetryRecord rec;
   while (telemetry->try_pop(rec)) records.on_telemetry(rec);

@@ -22,13 +22,23 @@ enum class LoopNotice : std::uint8_t {
 
 /// One record of the event queue. Trivially copyable, fixed size.
 struct LoopEvent {
-  enum class Kind : std::uint8_t { kSupervisor, kReply, kNotice };
+  enum class Kind : std::uint8_t {
+    kSupervisor,
+    kReply,
+    kNotice,
+    /// A runout calibration finished: the table is in the loop's RunoutBox (rt_loop.hpp);
+    /// value is the speed [Hz] it ended at.
+    kRunoutCalibrated,
+    /// A running calibration was dropped because the supervisor left levitated; value is the
+    /// state it went to (supervisor::State).
+    kRunoutCalibrationAborted,
+  };
   Kind kind = Kind::kSupervisor;
   supervisor::Event event{};         ///< kSupervisor
   supervisor::CommandReply reply{};  ///< kReply
   LoopNotice notice = LoopNotice::kNone;
   double t_s = 0.0;    ///< loop clock of the period it happened in
-  double value = 0.0;  ///< kNotice: a figure that explains it (axis, overrun [s])
+  double value = 0.0;  ///< kNotice: a figure that explains it (axis, overrun [s]); kRunout*
 };
 
 inline constexpr std::size_t kEventQueueCapacity = 1024;

@@ -1,7 +1,6 @@
 #include "daemon/generalized_notch_factory.hpp"
 
 #include <cstdint>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,11 +12,10 @@
 #include "control/plant/linear_model.hpp"
 #include "control/runout_calibration.hpp"
 #include "daemon/plant_factory.hpp"
+#include "daemon/runout_table_json.hpp"
 
 namespace ambd::config {
 namespace {
-
-constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 control::GnfObjective read_objective(ObjectReader& r) {
   const std::string m = r.choice("minimise", {"current", "force", "displacement"});
@@ -96,40 +94,25 @@ std::unique_ptr<control::Controller> make_generalized_notch(ObjectReader& sectio
   g.finish();
 
   p.calibration.dt_s = dt_s;
-  if (auto runout = section.optional_object("runout")) {
-    p.runout_orders.clear();
-    auto orders = runout->array("orders");
-    if (orders.size() > control::kMaxRunoutOrders) orders.fail_here("at most 8 orders");
-    for (std::size_t i = 0; i < orders.size(); ++i) {
-      p.runout_orders.push_back(static_cast<int>(orders.integer(i, 1, control::kMaxRunoutOrder)));
-      for (std::size_t j = 0; j < i; ++j) {
-        if (p.runout_orders[j] == p.runout_orders[i]) orders.fail(i, "is listed twice");
-      }
-    }
-    p.calibration.eps_rad_s =
-        runout->number("calibration_eps_rad_s", p.calibration.eps_rad_s, kPositive);
-    p.calibration.theta_rad =
-        runout->number("calibration_theta_deg", 180.0, Range{-360.0, 360.0}) * kDegToRad;
-    if (auto why = control::runout_estimator_problem(p.calibration); !why.empty()) {
-      runout->fail_here(std::string(why));
-    }
-    runout->finish();
-  }
+  std::optional<ObjectReader> runout = read_runout_section(section, p.runout_orders, p.calibration);
   p.min_speed_hz = section.number("min_speed_hz", p.min_speed_hz, Range{0.1, 5000.0});
   p.fallback_on_divergence = section.boolean("fallback_on_divergence", true);
   p.compensating_at_start = section.boolean("compensating_at_start", false);
 
+  std::unique_ptr<control::GeneralizedNotchController> controller;
   try {
     const control::PidController design_pid(axes, pid, dt_s);
     control::GeneralizedNotchTable table = control::design_generalized_notch_table(
         [linear](double speed_hz) { return linear->linearised(speed_hz); }, design_pid, axes,
         design, p.notch.orders, p.objectives, grid);
-    return std::make_unique<control::GeneralizedNotchController>(p, std::move(table));
+    controller = std::make_unique<control::GeneralizedNotchController>(p, std::move(table));
   } catch (const std::invalid_argument& e) {
     section.fail_here(std::string("generalized_notch: ") + e.what());
   } catch (const std::domain_error& e) {
     section.fail_here(std::string("generalized_notch: ") + e.what());
   }
+  load_configured_runout_table(runout, *controller);
+  return controller;
 }
 
 }  // namespace ambd::config

@@ -24,9 +24,10 @@ std::optional<supervisor::OperatorCommand> operator_command(const sim::TimedComm
       return OperatorCommand::set_speed(c.speed_hz, id);
     case CommandKind::kReset:
       return OperatorCommand::reset(id);
+    case CommandKind::kCalibrateRunout:
+      return OperatorCommand::calibrate_runout(c.duration_s, id);
     case CommandKind::kReference:
     case CommandKind::kReferenceSine:
-    case CommandKind::kCalibrateRunout:
     case CommandKind::kSetNotchTheta:
     case CommandKind::kIdentifyStiffness:
       return std::nullopt;
@@ -50,7 +51,7 @@ std::vector<sim::TimedCommand> load_operator_script(
       entry.fail("command", "\"" + c.name +
                                 "\" is not an operator command (ambd run sends "
                                 "levitate, land, enable_compensation, disable_compensation, "
-                                "set_speed, reset)");
+                                "set_speed, reset, calibrate_runout)");
     }
     commands.push_back(std::move(c));
   }

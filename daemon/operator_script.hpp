@@ -16,8 +16,9 @@
 
 namespace ambd::daemon {
 
-/// The operator command a timed command is, or nullopt for the ones that go to the controller
-/// (calibrate_runout) or exist only without a supervisor.
+/// The operator command a timed command is (calibrate_runout is the loop's own, rt_loop.hpp),
+/// or nullopt for the ones that go to the controller directly or exist only without a
+/// supervisor.
 std::optional<supervisor::OperatorCommand> operator_command(const sim::TimedCommand& c,
                                                             std::uint32_t id);
 

@@ -12,6 +12,7 @@
 
 #include "daemon/atomic_file.hpp"
 #include "daemon/json_reader.hpp"
+#include "daemon/runout_table_json.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -143,6 +144,19 @@ void Records::write_batch() {
       case LoopEvent::Kind::kReply:
         log_.append(e.t_s, wall_of(e.t_s), "command_reply", fields_of(e.reply));
         break;
+      case LoopEvent::Kind::kRunoutCalibrated: {
+        // Without its table (record_runout_calibration() has it): only that it happened.
+        nlohmann::ordered_json f = nlohmann::ordered_json::object();
+        f["speed_hz"] = e.value;
+        log_.append(e.t_s, wall_of(e.t_s), "runout_calibrated", f);
+        break;
+      }
+      case LoopEvent::Kind::kRunoutCalibrationAborted: {
+        nlohmann::ordered_json f = nlohmann::ordered_json::object();
+        f["state"] = supervisor::to_string(static_cast<State>(e.value));
+        log_.append(e.t_s, wall_of(e.t_s), "runout_calibration_aborted", f);
+        break;
+      }
       case LoopEvent::Kind::kNotice: {
         // Overruns come in bursts on a loaded machine: one line per kind and batch.
         NoticeSummary& n = notices[static_cast<std::size_t>(e.notice) % notices.size()];
@@ -311,6 +325,58 @@ bool Records::record_param_change(const nlohmann::json& change) {
     log_.sync();
   } catch (const std::exception& e) {
     report("event log", e);
+  }
+  return ok;
+}
+
+fs::path Records::runout_path() const {
+  return state_dir_ / ("runout-" + config_.rotor + ".json");
+}
+
+std::optional<control::RunoutTable> Records::stored_runout(
+    const control::RunoutTable& layout) const {
+  const fs::path path = runout_path();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return std::nullopt;
+  const config::JsonSource src = config::load_json_file(path.string());
+  config::ObjectReader r(src, src.root, "");
+  if (r.string("format") != kRunoutFormat)
+    r.fail("format", std::string("must be ") + kRunoutFormat);
+  if (r.string("rotor") != config_.rotor) {
+    r.fail("rotor", "is not records.rotor \"" + config_.rotor + "\" (a table of another rotor)");
+  }
+  control::RunoutTable table = config::read_runout_table(r, layout);
+  r.finish();
+  return table;
+}
+
+bool Records::record_runout_calibration(const LoopEvent& e, const control::RunoutTable& table,
+                                        std::span<const std::string> axis_names) {
+  write_batch();  // what came before it, in order
+  const WallClock::time_point time = wall_of(e.t_s);
+  nlohmann::json stored = nlohmann::json::object();
+  stored["format"] = kRunoutFormat;
+  stored["rotor"] = config_.rotor;
+  stored["calibrated"] = iso8601_utc(time);
+  stored["speed_hz"] = e.value;
+  stored.update(config::runout_table_json(table, axis_names));
+  nlohmann::ordered_json f = nlohmann::ordered_json::object();
+  f["speed_hz"] = e.value;
+  f["file"] = runout_path().filename().string();
+  f["table"] = stored;
+  bool ok = true;
+  try {
+    write_file_atomically(runout_path(), stored.dump(2) + "\n");
+  } catch (const std::exception& ex) {
+    report("storing the runout table", ex);
+    f["error"] = ex.what();
+    ok = false;
+  }
+  try {
+    log_.append(e.t_s, time, ok ? "runout_calibrated" : "runout_store_failed", f);
+    log_.sync();
+  } catch (const std::exception& ex) {
+    report("event log", ex);
   }
   return ok;
 }

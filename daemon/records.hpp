@@ -7,7 +7,8 @@
 // - the persistent counters (persistent_counters.hpp), saved atomically when they change;
 // - the trip captures (trip_capture.hpp): on each trip the signals around it, written to a CSV
 //   beside the event log by a writer thread of their own, so the drain never waits on it;
-// - the persisted parameters (param_store.hpp).
+// - the persisted parameters (param_store.hpp);
+// - the rotor's calibrated runout table (runout_table_json.hpp), loaded at start.
 // The daemon calls on_event() / on_telemetry() for what it drains, after_batch() once per
 // drain, finish() once the loop has stopped. Past the constructor nothing here throws: an I/O
 // error is reported on stderr and the loop keeps running (a full disk must not drop a rotor).
@@ -16,12 +17,15 @@
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
+#include <optional>
+#include <span>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "control/runout_calibration.hpp"
 #include "daemon/event_log.hpp"
 #include "daemon/event_queue.hpp"
 #include "daemon/param_store.hpp"
@@ -37,6 +41,7 @@ class Records {
   static constexpr const char* kEventLogName = "events.jsonl";
   static constexpr const char* kCountersName = "counters.json";
   static constexpr const char* kParamsName = "params.json";
+  static constexpr const char* kRunoutFormat = "ambd-runout-1";
   /// While levitated, the counters are saved at least this often [s of loop time].
   static constexpr double kCounterSaveEvery_s = 60.0;
 
@@ -65,6 +70,19 @@ class Records {
   /// The loop has stopped and its rings are drained: the last batch, the captures still
   /// pending, a forced stop in the air counted as a touchdown, the daemon_stop line, fsync.
   void finish(const LoopStatus& status, int exit_code);
+
+  /// The rotor's stored runout table: <state_dir>/runout-<rotor>.json.
+  [[nodiscard]] std::filesystem::path runout_path() const;
+  /// The stored table in layout's axes and orders, or nothing if there is no file. Throws
+  /// config::ConfigError "file:line: ..." if it is corrupt or lists other orders or axes (the
+  /// daemon refuses to start: calibrate again, or remove the file).
+  [[nodiscard]] std::optional<control::RunoutTable> stored_runout(
+      const control::RunoutTable& layout) const;
+  /// A kRunoutCalibrated event with the table the loop published: the batch so far is written,
+  /// the table is stored atomically (runout_path()), then logged and fsynced. False if it could
+  /// not be stored (the reason is on stderr and in the event log).
+  bool record_runout_calibration(const LoopEvent& e, const control::RunoutTable& table,
+                                 std::span<const std::string> axis_names);
 
   /// For the web API: an accepted parameter change (a JSON object, merged into params.json):
   /// persisted atomically, then logged and fsynced. False if it could not be persisted (the

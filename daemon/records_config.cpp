@@ -1,5 +1,8 @@
 #include "daemon/records_config.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 namespace ambd::daemon {
 namespace {
 
@@ -28,6 +31,17 @@ RecordsConfig read_records_config(config::ObjectReader& root) {
   c.trip_capture_s = section->number("trip_capture_s", c.trip_capture_s, {0.01, 60.0});
   c.trip_capture_after_s =
       section->number("trip_capture_after_s", c.trip_capture_after_s, {0.0, 10.0});
+  c.rotor = section->string("rotor", c.rotor);
+  const bool name_ok =
+      !c.rotor.empty() && c.rotor.size() <= 64 && c.rotor.front() != '.' &&
+      std::all_of(c.rotor.begin(), c.rotor.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '_' || ch == '-';
+      });
+  if (!name_ok) {
+    section->fail("rotor",
+                  "must be 1 to 64 letters, digits, '.', '_' or '-', not starting with '.' (it "
+                  "names a file)");
+  }
   section->finish();
   return c;
 }

@@ -15,6 +15,9 @@ struct RecordsConfig {
   std::string state_dir = "var/lib";
   double trip_capture_s = 2.0;        ///< signals kept from before a trip [s]
   double trip_capture_after_s = 0.1;  ///< and after it (the trip's first reaction) [s]
+  /// The rotor in the machine: its calibrated runout is kept as runout-<rotor>.json in the
+  /// state directory. Letters, digits, '.', '_', '-'; at most 64, not starting with '.'.
+  std::string rotor = "rotor";
 };
 
 /// The optional "records" section of the daemon config (unknown keys are errors).

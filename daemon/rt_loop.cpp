@@ -167,13 +167,65 @@ void RtLoop::notice(LoopNotice what, double now_s, double value) noexcept {
   (void)channels_.events.try_push(e);
 }
 
-void RtLoop::refuse(const supervisor::OperatorCommand& command, supervisor::Reason why,
-                    double now_s) noexcept {
+void RtLoop::reply(const supervisor::OperatorCommand& command, supervisor::Reason why,
+                   double now_s) noexcept {
   LoopEvent e;
   e.kind = LoopEvent::Kind::kReply;
-  e.reply = {.id = command.id, .type = command.type, .accepted = false, .reason = why};
+  e.reply = {.id = command.id,
+             .type = command.type,
+             .accepted = why == supervisor::Reason::kNone,
+             .reason = why};
   e.t_s = now_s;
   (void)channels_.events.try_push(e);
+}
+
+void RtLoop::push_runout_event(LoopEvent::Kind kind, double now_s, double value) noexcept {
+  LoopEvent e;
+  e.kind = kind;
+  e.t_s = now_s;
+  e.value = value;
+  (void)channels_.events.try_push(e);
+}
+
+void RtLoop::start_runout_calibration(const supervisor::OperatorCommand& command,
+                                      double now_s) noexcept {
+  using supervisor::Reason;
+  const double speed_hz = sample_.measurement.speed_hz;
+  Reason why = Reason::kNone;
+  if (compensation_ == nullptr || compensation_->runout_table().order_count() == 0) {
+    why = Reason::kNoRunoutCalibration;
+  } else if (runout_end_s_ >= 0.0) {
+    why = Reason::kCalibrating;
+  } else if (decision_.state != supervisor::State::kLevitated) {
+    why = Reason::kWrongState;
+  } else if (!std::isfinite(speed_hz) || speed_hz < 0.0) {
+    why = Reason::kSpeedInvalid;
+  } else if (speed_hz <= 0.0 || speed_hz > config_.runout.max_speed_hz) {
+    why = Reason::kSpeedOutOfRange;
+  } else if (!std::isfinite(command.duration_s) || command.duration_s * speed_hz < 2.0) {
+    // The estimate converges in the first revolution and is averaged over the last.
+    why = Reason::kInvalidDuration;
+  } else if (!compensation_->start_runout_calibration()) {
+    why = Reason::kNoRunoutCalibration;  // e.g. a stiffness identification is running
+  }
+  if (why == Reason::kNone) runout_end_s_ = now_s + command.duration_s;
+  reply(command, why, now_s);
+}
+
+void RtLoop::finish_due_runout_calibration(double now_s) noexcept {
+  if (runout_end_s_ < 0.0 || now_s + 0.5 * period_s_ < runout_end_s_) return;
+  runout_end_s_ = -1.0;
+  if (!compensation_->finish_runout_calibration()) return;
+  if (channels_.runout != nullptr) channels_.runout->write(compensation_->runout_table());
+  push_runout_event(LoopEvent::Kind::kRunoutCalibrated, now_s, sample_.measurement.speed_hz);
+}
+
+void RtLoop::abort_runout_calibration_off_levitated(double now_s) noexcept {
+  if (runout_end_s_ < 0.0 || decision_.state == supervisor::State::kLevitated) return;
+  runout_end_s_ = -1.0;
+  compensation_->abort_runout_calibration();
+  push_runout_event(LoopEvent::Kind::kRunoutCalibrationAborted, now_s,
+                    static_cast<double>(decision_.state));
 }
 
 void RtLoop::push_events(double now_s) noexcept {
@@ -217,17 +269,26 @@ void RtLoop::period(double now_s) noexcept {
   in.harmonic_diverged = compensation_ != nullptr && compensation_->compensation_status().diverged;
   in.current_saturated = saturated_;
   in.overrun_streak = overrun_streak_;
+  finish_due_runout_calibration(now_s);
   supervisor::OperatorCommand command;
   if (channels_.commands.try_pop(command)) {
+    using supervisor::CommandType;
     ++status_.commands_taken;
-    if (command.type == supervisor::CommandType::kLevitate &&
+    const bool calibrating = runout_end_s_ >= 0.0;
+    if (command.type == CommandType::kLevitate &&
         !levitation_permitted(rig_.backend(), status_.realtime, config_.allow_non_realtime)) {
-      refuse(command, supervisor::Reason::kNotRealtime, now_s);
+      reply(command, supervisor::Reason::kNotRealtime, now_s);
+    } else if (command.type == CommandType::kCalibrateRunout) {
+      start_runout_calibration(command, now_s);
+    } else if (calibrating && (command.type == CommandType::kSetSpeed ||
+                               command.type == CommandType::kEnableCompensation)) {
+      reply(command, supervisor::Reason::kCalibrating, now_s);  // it needs a steady slow roll
     } else {
       in.command = command;
     }
   }
   decision_ = supervisor_.update(now_s, in);
+  abort_runout_calibration_off_levitated(now_s);
 
   // 3. The controller as the decision says, then the limiter. A bad sample is not fed to the
   // controller: the previous command is held (slew-limited) until the supervisor decides.
@@ -294,6 +355,8 @@ void RtLoop::publish_status() noexcept {
   s.latency_max_s = latency_.max_s();
   s.compute_mean_s = compute_.mean_s();
   s.compute_max_s = compute_.max_s();
+  s.runout_calibrating = runout_end_s_ >= 0.0;
+  s.runout_valid = compensation_ != nullptr && compensation_->runout_table().valid();
   s.telemetry_dropped = channels_.telemetry.dropped();
   s.events_dropped = channels_.events.dropped();
   channels_.status.write(s);

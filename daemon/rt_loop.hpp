@@ -3,6 +3,9 @@
 // control period"):
 //   rig.read -> sanity -> supervisor.update -> controller (per the decision's mode) ->
 //   limiter (current limit, slew limit, NaN guard) -> rig.write -> telemetry push
+// The runout calibration is the loop's own command (the supervisor's table has no row for it):
+// accepted only while levitated at a slow roll, it holds the speed and the compensation off
+// until it ends, and is dropped if the supervisor leaves levitated.
 // It talks to the rest of the daemon only through its channels: operator commands in (a
 // CommandQueue, at most one per period), events and telemetry out (SPSC rings that drop and
 // count when full), and a status snapshot out (a ParamMailbox the RT side writes), so nothing
@@ -35,6 +38,14 @@ struct SanityConfig {
   std::uint32_t stuck_samples = 100;
 };
 
+/// The slow-roll runout calibration the loop runs on an operator's calibrate_runout
+/// (docs/daemon.md, "Runout calibration").
+struct RunoutCalibrationConfig {
+  /// A calibration is accepted only at a slow roll: speed in (0, this] [Hz], where the
+  /// unbalance force is negligible (runout_calibration.hpp).
+  double max_speed_hz = 10.0;
+};
+
 struct LoopConfig {
   double rate_hz = 10000.0;
   RtSetupRequest rt{};
@@ -43,6 +54,7 @@ struct LoopConfig {
   /// Let a real rig (backend other than "sim") levitate without real-time scheduling
   /// (daemon/realtime_policy.hpp). Off: such a levitate is refused with Reason::kNotRealtime.
   bool allow_non_realtime = false;
+  RunoutCalibrationConfig runout{};
 };
 
 /// One period as the telemetry thread sees it.
@@ -90,16 +102,23 @@ struct LoopStatus {
   std::uint64_t non_finite_commands = 0;
   std::uint64_t rig_errors = 0;
   std::uint64_t commands_taken = 0;
+  // The runout calibration.
+  bool runout_calibrating = false;  ///< one is running (calibrate_runout accepted)
+  bool runout_valid = false;        ///< the controller has a table (calibrated or loaded)
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t events_dropped = 0;
 };
 using StatusBox = ParamMailbox<LoopStatus>;
+/// A finished calibration's table, RT -> non-RT (announced by LoopEvent::kRunoutCalibrated),
+/// for the per-rotor store (runout_store.hpp).
+using RunoutBox = ParamMailbox<control::RunoutTable>;
 
 struct LoopChannels {
   CommandQueue& commands;
   EventQueue& events;
   TelemetryRing& telemetry;
   StatusBox& status;
+  RunoutBox* runout = nullptr;  ///< null: a finished table is not published
 };
 
 class RtLoop {
@@ -141,8 +160,15 @@ class RtLoop {
   void limit(std::array<bool, control::kMaxAxes>& saturated) noexcept;
   void push_events(double now_s) noexcept;
   void notice(LoopNotice what, double now_s, double value) noexcept;
-  void refuse(const supervisor::OperatorCommand& command, supervisor::Reason why,
-              double now_s) noexcept;
+  void reply(const supervisor::OperatorCommand& command, supervisor::Reason why,
+             double now_s) noexcept;  // why kNone: accepted
+  /// A calibrate_runout command: started, or refused with the reason (its reply either way).
+  void start_runout_calibration(const supervisor::OperatorCommand& command, double now_s) noexcept;
+  /// Finishes a calibration whose time is up (before the period's command is taken).
+  void finish_due_runout_calibration(double now_s) noexcept;
+  /// Drops a calibration once the supervisor has left levitated (after its decision).
+  void abort_runout_calibration_off_levitated(double now_s) noexcept;
+  void push_runout_event(LoopEvent::Kind kind, double now_s, double value) noexcept;
   void open_coils() noexcept;
 
   Rig& rig_;
@@ -166,6 +192,7 @@ class RtLoop {
   RigCommand command_{};
   std::array<bool, control::kMaxAxes> saturated_{};
   std::uint32_t overrun_streak_ = 0;
+  double runout_end_s_ = -1.0;  // a calibration's end on the loop clock; < 0: none running
 
   LatencyHistogram latency_{};
   LatencyHistogram compute_{};

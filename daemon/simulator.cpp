@@ -11,6 +11,7 @@
 #include "control/spectrum.hpp"
 #include "control/stiffness_identification_control.hpp"
 #include "daemon/report_windows.hpp"
+#include "daemon/runout_table_json.hpp"
 #include "daemon/supervised_run.hpp"
 
 namespace ambd::sim {
@@ -69,23 +70,6 @@ nlohmann::json status_json(const control::CompensationStatus& st) {
   return {{"compensating", st.compensating}, {"suspended", st.suspended},
           {"calibrating", st.calibrating},   {"runout_valid", st.runout_valid},
           {"diverged", st.diverged},         {"fell_back", st.fell_back}};
-}
-
-// The table in the form a controller config's runout.table takes (docs/controller.md).
-nlohmann::json runout_json(const control::RunoutTable& t, const plant::Plant& plant) {
-  nlohmann::json per_axis = nlohmann::json::array();
-  for (std::size_t a = 0; a < t.axes(); ++a) {
-    nlohmann::json list = nlohmann::json::array();
-    for (std::size_t i = 0; i < t.order_count(); ++i) {
-      list.push_back({{"order", t.order(i)},
-                      {"amplitude_m", t.amplitude_m(a, i)},
-                      {"phase_deg", t.sine_phase_rad(a, i) * 180.0 / std::numbers::pi}});
-    }
-    per_axis.push_back(list);
-  }
-  nlohmann::json names = nlohmann::json::array();
-  for (const auto& n : plant.axis_names()) names.push_back(n);
-  return {{"axes", names}, {"per_axis", per_axis}};
 }
 
 nlohmann::json identification_json(const control::StiffnessIdentificationStatus& st,
@@ -234,7 +218,8 @@ SimulationResult run_scenario(Scenario& s) {
       if (compensation->finish_runout_calibration()) {
         res.events.push_back({t,
                               "runout_calibrated",
-                              {{"table", runout_json(compensation->runout_table(), plant)}}});
+                              {{"table", config::runout_table_json(compensation->runout_table(),
+                                                                   plant.axis_names())}}});
       }
     }
     if (landing && reference.ramp_done(t)) {

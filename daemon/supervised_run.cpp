@@ -10,6 +10,7 @@
 #include "daemon/operator_script.hpp"
 #include "daemon/report_windows.hpp"
 #include "daemon/rt_loop.hpp"
+#include "daemon/runout_table_json.hpp"
 #include "daemon/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
 
@@ -69,6 +70,15 @@ Event event_of(const daemon::LoopEvent& e) {
           break;
       }
       break;
+    case daemon::LoopEvent::Kind::kRunoutCalibrated:
+      out.type = "runout_calibrated";
+      out.detail["speed_hz"] = e.value;
+      break;
+    case daemon::LoopEvent::Kind::kRunoutCalibrationAborted:
+      out.type = "runout_calibration_aborted";
+      out.detail["state"] =
+          std::string(supervisor::to_string(static_cast<supervisor::State>(e.value)));
+      break;
   }
   return out;
 }
@@ -116,10 +126,12 @@ SimulationResult run_supervised(Scenario& s) {
   auto events = std::make_unique<daemon::EventQueue>();
   auto telemetry = std::make_unique<daemon::TelemetryRing>();
   auto status_box = std::make_unique<daemon::StatusBox>();
+  auto runout_box = std::make_unique<daemon::RunoutBox>();
   daemon::LoopConfig loop_config = setup.loop;
   loop_config.rate_hz = s.control_rate_hz;
-  daemon::RtLoop loop(rig, controller, supervisor, loop_config,
-                      daemon::LoopChannels{*commands, *events, *telemetry, *status_box});
+  daemon::RtLoop loop(
+      rig, controller, supervisor, loop_config,
+      daemon::LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
 
   // Signals: the sample the loop saw, the command it wrote, then the plant's truth signals.
   for (const auto& a : plant.axis_names()) res.signal_names.push_back(a);
@@ -150,7 +162,6 @@ SimulationResult run_supervised(Scenario& s) {
   if (compensation != nullptr) status_seen = compensation->compensation_status();
   std::size_t next_command = 0;
   std::uint32_t next_id = 1;
-  double calibration_end_s = -1.0;
   int touchdowns_seen = plant.touchdowns();
   AxisArray position_before = true_position();
   AxisArray position_now = position_before;
@@ -173,26 +184,17 @@ SimulationResult run_supervised(Scenario& s) {
     const double t = static_cast<double>(k) * Ts;
     if (!s.speed_profile.empty()) rig.impose_speed_hz(s.speed_hz_at(t));
 
-    // Scenario commands: operator commands through the loop's queue (one taken per period),
-    // the runout calibration straight to the controller at the period boundary.
+    // Scenario commands: operator commands through the loop's queue (one taken per period).
     while (next_command < s.commands.size() && s.commands[next_command].t_s <= t + 0.5 * Ts) {
       const TimedCommand& c = s.commands[next_command++];
       Event e{t, "command", {{"command", c.name}}};
       if (const auto command = daemon::operator_command(c, next_id)) {
         if (c.kind == CommandKind::kSetSpeed) e.detail["speed_hz"] = c.speed_hz;
+        if (c.kind == CommandKind::kCalibrateRunout) e.detail["duration_s"] = c.duration_s;
         e.detail["id"] = next_id++;
         e.detail["queued"] = commands->try_push(*command);
-      } else if (c.kind == CommandKind::kCalibrateRunout) {
-        e.detail["duration_s"] = c.duration_s;
-        e.detail["accepted"] = compensation->start_runout_calibration();
-        if (e.detail["accepted"].get<bool>()) calibration_end_s = t + c.duration_s;
       }
       res.events.push_back(std::move(e));
-    }
-    if (calibration_end_s >= 0.0 && t + 0.5 * Ts >= calibration_end_s) {
-      calibration_end_s = -1.0;
-      if (compensation->finish_runout_calibration())
-        res.events.push_back({t, "runout_calibrated", {}});
     }
 
     // Fault starts and ends, by the rig's clock (the plant's time, this period's).
@@ -250,6 +252,10 @@ SimulationResult run_supervised(Scenario& s) {
         if (n < notice_events.size() && ++notice_events[n] > kNoticeEventsPerKind) continue;
       }
       Event e = event_of(le);
+      control::RunoutTable table;
+      if (le.kind == daemon::LoopEvent::Kind::kRunoutCalibrated && runout_box->try_read(table)) {
+        e.detail["table"] = config::runout_table_json(table, plant.axis_names());
+      }
       if (e.type == "transition" && e.detail["state"] == "compensating" &&
           e.detail["to"] == "fallback" && !sum.fallback_t_s) {
         sum.fallback_t_s = e.t_s;

@@ -16,6 +16,8 @@ Reason reason_of(CommandType type) noexcept {
       return Reason::kSetSpeedCommand;
     case CommandType::kReset:
       return Reason::kResetCommand;
+    case CommandType::kCalibrateRunout:
+      return Reason::kCalibrateRunoutCommand;
   }
   return Reason::kNone;
 }
@@ -27,7 +29,8 @@ std::string_view to_string(CommandType type) noexcept {
 std::optional<CommandType> parse_command_type(std::string_view name) noexcept {
   for (CommandType t :
        {CommandType::kLevitate, CommandType::kLand, CommandType::kEnableCompensation,
-        CommandType::kDisableCompensation, CommandType::kSetSpeed, CommandType::kReset}) {
+        CommandType::kDisableCompensation, CommandType::kSetSpeed, CommandType::kReset,
+        CommandType::kCalibrateRunout}) {
     if (to_string(t) == name) return t;
   }
   return std::nullopt;

@@ -19,6 +19,9 @@ enum class CommandType : std::uint8_t {
   kDisableCompensation,  ///< compensating or fallback -> levitated
   kSetSpeed,             ///< the motor speed target [Hz], while levitated (any mode)
   kReset,                ///< faulted -> idle
+  /// A slow-roll runout calibration for duration_s, while levitated: the daemon's loop runs it
+  /// (daemon/rt_loop.hpp), the supervisor's table has no row for it.
+  kCalibrateRunout,
 };
 
 /// Trivially copyable, so it can travel through a lock-free queue.
@@ -27,6 +30,7 @@ struct OperatorCommand {
   double speed_hz = 0.0;                   ///< kSetSpeed: the target
   std::optional<CompensationParts> parts;  ///< kEnableCompensation: default from the config
   std::uint32_t id = 0;                    ///< echoed in the reply
+  double duration_s = 0.0;                 ///< kCalibrateRunout: how long it measures
 
   static OperatorCommand levitate(std::uint32_t id = 0) {
     return {CommandType::kLevitate, 0.0, {}, id};
@@ -43,11 +47,15 @@ struct OperatorCommand {
     return {CommandType::kSetSpeed, speed_hz, {}, id};
   }
   static OperatorCommand reset(std::uint32_t id = 0) { return {CommandType::kReset, 0.0, {}, id}; }
+  static OperatorCommand calibrate_runout(double duration_s, std::uint32_t id = 0) {
+    return {CommandType::kCalibrateRunout, 0.0, {}, id, duration_s};
+  }
 };
 
 /// The reason (event column of the transition table) a command stands for.
 [[nodiscard]] Reason reason_of(CommandType type) noexcept;
-/// "levitate", "land", "enable_compensation", "disable_compensation", "set_speed", "reset".
+/// "levitate", "land", "enable_compensation", "disable_compensation", "set_speed", "reset",
+/// "calibrate_runout".
 [[nodiscard]] std::string_view to_string(CommandType type) noexcept;
 /// The command of that name (as to_string spells it), for the web API; nothing if unknown.
 [[nodiscard]] std::optional<CommandType> parse_command_type(std::string_view name) noexcept;

@@ -62,6 +62,14 @@ std::string_view to_string(Reason reason) noexcept {
       return "preempted";
     case Reason::kNotRealtime:
       return "not_realtime";
+    case Reason::kCalibrateRunoutCommand:
+      return "calibrate_runout";
+    case Reason::kCalibrating:
+      return "calibrating";
+    case Reason::kNoRunoutCalibration:
+      return "no_runout_calibration";
+    case Reason::kInvalidDuration:
+      return "invalid_duration";
   }
   return "invalid";
 }
@@ -102,6 +110,10 @@ int severity(Reason reason) noexcept {
     case Reason::kInvalidParts:
     case Reason::kPreempted:
     case Reason::kNotRealtime:
+    case Reason::kCalibrateRunoutCommand:
+    case Reason::kCalibrating:
+    case Reason::kNoRunoutCalibration:
+    case Reason::kInvalidDuration:
       return 0;
   }
   return 0;
@@ -115,6 +127,7 @@ bool is_command(Reason reason) noexcept {
     case Reason::kDisableCompensationCommand:
     case Reason::kSetSpeedCommand:
     case Reason::kResetCommand:
+    case Reason::kCalibrateRunoutCommand:
       return true;
     case Reason::kNone:
     case Reason::kSensorFault:
@@ -139,6 +152,9 @@ bool is_command(Reason reason) noexcept {
     case Reason::kInvalidParts:
     case Reason::kPreempted:
     case Reason::kNotRealtime:
+    case Reason::kCalibrating:
+    case Reason::kNoRunoutCalibration:
+    case Reason::kInvalidDuration:
       return false;
   }
   return false;

@@ -31,18 +31,27 @@ enum class Reason : std::uint8_t {
   kDisableCompensationCommand,
   kSetSpeedCommand,
   kResetCommand,
+  /// The slow-roll runout calibration (a daemon command: the loop runs it while levitated,
+  /// it has no row in the table)
+  kCalibrateRunoutCommand,
   // Alarm subjects (with kZoneD, kSaturation above).
   kZoneC,         ///< ISO 14839-2 zone C or worse
   kBadSample,     ///< a stale or non-finite sample
   kOverrun,       ///< the loop is overrunning (streak > 0)
   kSpeedInvalid,  ///< the speed signal is invalid (also a refusal)
   // Refusals of operator commands (with kSpeedInvalid, kSpeedOutOfSchedule above).
-  kWrongState,       ///< the command has no row from the present state
-  kSensorInvalid,    ///< levitate: the displacement is bad or beyond touchdown_max_fraction
-  kSpeedOutOfRange,  ///< set_speed: not finite or outside [0, max_hz]
-  kInvalidParts,     ///< enable_compensation: no part, or stiffness without notch
-  kPreempted,        ///< an automatic transition happened in the same period
-  kNotRealtime,      ///< levitate: a real rig without real-time scheduling (daemon's rule)
+  kWrongState,     ///< the command has no row from the present state
+  kSensorInvalid,  ///< levitate: the displacement is bad or beyond touchdown_max_fraction
+  /// set_speed: not finite or outside [0, max_hz]; calibrate_runout: the speed is not a slow
+  /// roll (above the daemon's runout.calibration_max_speed_hz, or zero)
+  kSpeedOutOfRange,
+  kInvalidParts,  ///< enable_compensation: no part, or stiffness without notch
+  kPreempted,     ///< an automatic transition happened in the same period
+  kNotRealtime,   ///< levitate: a real rig without real-time scheduling (daemon's rule)
+  // The daemon's refusals around the runout calibration (daemon/rt_loop.hpp).
+  kCalibrating,          ///< set_speed, enable_compensation: a runout calibration is running
+  kNoRunoutCalibration,  ///< calibrate_runout: the controller calibrates no runout orders
+  kInvalidDuration,      ///< calibrate_runout: duration_s not finite or under two revolutions
 };
 
 [[nodiscard]] std::string_view to_string(Reason reason) noexcept;

@@ -211,6 +211,10 @@ bool Supervisor::occurring(Reason event, double now, const SupervisorInputs& in,
     case Reason::kInvalidParts:
     case Reason::kPreempted:
     case Reason::kNotRealtime:
+    case Reason::kCalibrateRunoutCommand:
+    case Reason::kCalibrating:
+    case Reason::kNoRunoutCalibration:
+    case Reason::kInvalidDuration:
       return false;
   }
   return false;
@@ -295,6 +299,10 @@ double Supervisor::value_of(Reason event, double now, const SupervisorInputs& in
     case Reason::kInvalidParts:
     case Reason::kPreempted:
     case Reason::kNotRealtime:
+    case Reason::kCalibrateRunoutCommand:
+    case Reason::kCalibrating:
+    case Reason::kNoRunoutCalibration:
+    case Reason::kInvalidDuration:
       return 0.0;
   }
   return 0.0;

@@ -134,6 +134,10 @@ void stimulate(Bench& b, const Transition& row) {
     case Reason::kInvalidParts:
     case Reason::kPreempted:
     case Reason::kNotRealtime:
+    case Reason::kCalibrateRunoutCommand:
+    case Reason::kCalibrating:
+    case Reason::kNoRunoutCalibration:
+    case Reason::kInvalidDuration:
       ADD_FAILURE() << to_string(row.event) << " is not an event of the table";
       return;
   }
@@ -180,6 +184,10 @@ double expected_delay_s(const Transition& row, const SupervisorConfig& c) {
     case Reason::kInvalidParts:
     case Reason::kPreempted:
     case Reason::kNotRealtime:
+    case Reason::kCalibrateRunoutCommand:
+    case Reason::kCalibrating:
+    case Reason::kNoRunoutCalibration:
+    case Reason::kInvalidDuration:
       return 0.0;  // the same period
   }
   return 0.0;
