@@ -45,8 +45,13 @@ class CompensationControl {
   /// Starts a slow-roll runout calibration (drops compensation first). False if the
   /// controller has no runout orders configured.
   virtual bool start_runout_calibration() noexcept = 0;
-  /// Ends it: the estimate becomes the runout table. False if none was running.
+  /// Ends it: the settled estimate becomes the runout table. False if none was running, or if
+  /// the estimate had not settled (runout_calibration_change() above the estimator's
+  /// settle_tolerance: the table in use stays; calibrate longer).
   virtual bool finish_runout_calibration() noexcept = 0;
+  /// How far the last finished calibration's estimate still moved in its last revolution, as a
+  /// fraction of its largest amplitude (RunoutEstimator::revolution_change()).
+  [[nodiscard]] virtual double runout_calibration_change() const noexcept = 0;
   /// Drops a running calibration (the rotor left the slow roll it needs): the table in use
   /// stays as it was.
   virtual void abort_runout_calibration() noexcept = 0;

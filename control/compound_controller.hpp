@@ -166,6 +166,9 @@ class CompoundController final : public Controller,
   void drop_to_pid() noexcept { disable_compensation(); }
   bool start_runout_calibration() noexcept override;
   bool finish_runout_calibration() noexcept override;
+  [[nodiscard]] double runout_calibration_change() const noexcept override {
+    return runout_.last_change();
+  }
   void abort_runout_calibration() noexcept override;
   [[nodiscard]] const RunoutTable& runout_table() const noexcept override {
     return runout_.table();

@@ -83,6 +83,9 @@ class GeneralizedNotchController final : public Controller, public CompensationC
   void fade_compensation(double weight) noexcept override;
   bool start_runout_calibration() noexcept override;
   bool finish_runout_calibration() noexcept override;
+  [[nodiscard]] double runout_calibration_change() const noexcept override {
+    return runout_.last_change();
+  }
   void abort_runout_calibration() noexcept override { runout_.reset(); }
   [[nodiscard]] const RunoutTable& runout_table() const noexcept override {
     return runout_.table();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -105,6 +106,9 @@ std::string_view runout_estimator_problem(const RunoutEstimatorParams& p) noexce
   if (!(std::isfinite(p.eps_rad_s) && p.eps_rad_s > 0.0)) return "eps_rad_s must be > 0";
   if (p.eps_rad_s * p.dt_s > 0.05) return "eps_rad_s * dt_s must be <= 0.05";
   if (!std::isfinite(p.theta_rad)) return "theta_rad must be finite";
+  if (!(p.settle_tolerance > 0.0 && p.settle_tolerance <= 1.0)) {
+    return "settle_tolerance must be in (0, 1]";
+  }
   return {};
 }
 
@@ -129,6 +133,7 @@ void RunoutEstimator::reset() noexcept {
   travelled_rad_ = 0.0;
   samples_ = 0;
   revolutions_ = 0;
+  revolution_change_ = std::numeric_limits<double>::infinity();
 }
 
 RunoutTable RunoutEstimator::revolution_average() const noexcept {
@@ -178,13 +183,19 @@ void RunoutEstimator::step(double angle_rad, const AxisArray& displacement_m,
   travelled_rad_ += weight;
   if (!completes) return;
   const double carry = advance - weight;  // the part of this sample in the next revolution
+  double moved_m = 0.0;
+  double largest_m = 1e-9;  // a table of no runout settles to within a nanometre
   for (std::size_t a = 0; a < estimate_.axes(); ++a) {
     for (std::size_t i = 0; i < n; ++i) {
-      (void)average_.set_coefficient(a, i, sum_.coefficient(a, i) / (2.0 * std::numbers::pi));
+      const std::complex<double> average = sum_.coefficient(a, i) / (2.0 * std::numbers::pi);
+      moved_m = std::max(moved_m, std::abs(average - average_.coefficient(a, i)));
+      largest_m = std::max(largest_m, std::abs(average));
+      (void)average_.set_coefficient(a, i, average);
       (void)sum_.set_coefficient(a, i, carry * estimate_.coefficient(a, i));
     }
   }
   travelled_rad_ = carry;
+  if (revolutions_ > 0) revolution_change_ = moved_m / largest_m;
   ++revolutions_;
 }
 

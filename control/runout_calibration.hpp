@@ -98,6 +98,9 @@ struct RunoutEstimatorParams {
   double dt_s = 1e-4;
   double eps_rad_s = 20.0;               ///< open-loop convergence rate; eps * dt_s <= 0.05
   double theta_rad = 3.141592653589793;  ///< correction phase: -arg S at slow roll (see above)
+  /// A calibration is taken only once it has settled: its revolution average moved, between
+  /// the last two revolutions, by at most this fraction of the table's largest amplitude.
+  double settle_tolerance = 0.1;
 };
 
 [[nodiscard]] std::string_view runout_estimator_problem(const RunoutEstimatorParams& p) noexcept;
@@ -119,6 +122,13 @@ class RunoutEstimator {
   /// The estimate averaged over the last completed revolution (the instantaneous estimate
   /// before the first one): what a calibration returns.
   [[nodiscard]] RunoutTable revolution_average() const noexcept;
+  /// How much the revolution average moved between the last two completed revolutions, as a
+  /// fraction of its largest amplitude (floor 1 nm); infinity before two revolutions.
+  [[nodiscard]] double revolution_change() const noexcept { return revolution_change_; }
+  /// Whether revolution_change() is within params().settle_tolerance.
+  [[nodiscard]] bool settled() const noexcept {
+    return revolution_change_ <= params_.settle_tolerance;
+  }
   /// Whole revolutions completed since reset().
   [[nodiscard]] std::uint64_t revolutions() const noexcept { return revolutions_; }
   [[nodiscard]] const RunoutEstimatorParams& params() const noexcept { return params_; }
@@ -134,6 +144,7 @@ class RunoutEstimator {
   double last_angle_rad_ = 0.0;
   std::uint64_t samples_ = 0;
   std::uint64_t revolutions_ = 0;
+  double revolution_change_ = 0.0;  // set by reset()
 };
 
 }  // namespace ambd::control

@@ -5,6 +5,7 @@
 //
 // Everything after construction is real-time safe.
 #include <cstddef>
+#include <limits>
 #include <span>
 
 #include "control/axes.hpp"
@@ -26,14 +27,20 @@ class RunoutSession {
     calibrating_ = true;
     return true;
   }
-  /// Ends it: the last revolution's average becomes the table. False if none was running.
+  /// Ends it: if the estimate has settled (RunoutEstimator::settled()) the last revolution's
+  /// average becomes the table; otherwise the table stays as it was and the result is false
+  /// (calibrate longer). False if none was running.
   bool finish() noexcept {
     if (!calibrating_) return false;
+    calibrating_ = false;
+    last_change_ = estimator_.revolution_change();
+    if (!estimator_.settled()) return false;
     table_ = estimator_.revolution_average();
     table_.set_valid(true);
-    calibrating_ = false;
     return true;
   }
+  /// The last finished calibration's revolution_change() (infinity before one).
+  [[nodiscard]] double last_change() const noexcept { return last_change_; }
   /// Installs a stored table with the same axes and orders. False (nothing changed) otherwise.
   bool load(const RunoutTable& table) noexcept {
     if (table.axes() != table_.axes() || table.order_count() != table_.order_count()) {
@@ -63,6 +70,7 @@ class RunoutSession {
   RunoutTable table_;
   RunoutEstimator estimator_;
   bool calibrating_ = false;
+  double last_change_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace ambd::control

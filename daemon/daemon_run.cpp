@@ -79,7 +79,13 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
       log(e.reply.accepted ? kInfo : kWarning, "command " + supervisor::to_string(e.reply));
       return;
     case LoopEvent::Kind::kRunoutCalibrated:
-      log(kInfo, "runout calibrated at " + std::to_string(e.value) + " Hz");
+      log(kInfo, "runout calibrated at " + std::to_string(e.speed_hz) + " Hz, settled to " +
+                     std::to_string(100.0 * e.value) + " % per revolution");
+      return;
+    case LoopEvent::Kind::kRunoutCalibrationUnsettled:
+      log(kWarning, "runout calibration not settled (still moving " +
+                        std::to_string(100.0 * e.value) +
+                        " % per revolution): the table in use stays; calibrate longer");
       return;
     case LoopEvent::Kind::kRunoutCalibrationAborted:
       log(kWarning, "runout calibration dropped: the supervisor went to " +

@@ -27,8 +27,11 @@ struct LoopEvent {
     kReply,
     kNotice,
     /// A runout calibration finished: the table is in the loop's RunoutBox (rt_loop.hpp);
-    /// value is the speed [Hz] it ended at.
+    /// value is how far it still moved in its last revolution (a fraction, settled).
     kRunoutCalibrated,
+    /// A runout calibration ended unsettled (value: that fraction, above the tolerance): the
+    /// table in use stays.
+    kRunoutCalibrationUnsettled,
     /// A running calibration was dropped because the supervisor left levitated; value is the
     /// state it went to (supervisor::State).
     kRunoutCalibrationAborted,
@@ -37,8 +40,9 @@ struct LoopEvent {
   supervisor::Event event{};         ///< kSupervisor
   supervisor::CommandReply reply{};  ///< kReply
   LoopNotice notice = LoopNotice::kNone;
-  double t_s = 0.0;    ///< loop clock of the period it happened in
-  double value = 0.0;  ///< kNotice: a figure that explains it (axis, overrun [s]); kRunout*
+  double t_s = 0.0;       ///< loop clock of the period it happened in
+  double value = 0.0;     ///< kNotice: a figure that explains it (axis, overrun [s]); kRunout*
+  double speed_hz = 0.0;  ///< kRunout*: the measured speed
 };
 
 inline constexpr std::size_t kEventQueueCapacity = 1024;

@@ -144,11 +144,16 @@ void Records::write_batch() {
       case LoopEvent::Kind::kReply:
         log_.append(e.t_s, wall_of(e.t_s), "command_reply", fields_of(e.reply));
         break;
-      case LoopEvent::Kind::kRunoutCalibrated: {
-        // Without its table (record_runout_calibration() has it): only that it happened.
+      case LoopEvent::Kind::kRunoutCalibrated:
+      case LoopEvent::Kind::kRunoutCalibrationUnsettled: {
+        // A calibrated one without its table (record_runout_calibration() has it): only that
+        // it happened.
         nlohmann::ordered_json f = nlohmann::ordered_json::object();
-        f["speed_hz"] = e.value;
-        log_.append(e.t_s, wall_of(e.t_s), "runout_calibrated", f);
+        f["speed_hz"] = e.speed_hz;
+        f["revolution_change"] = e.value;
+        const bool settled = e.kind == LoopEvent::Kind::kRunoutCalibrated;
+        log_.append(e.t_s, wall_of(e.t_s),
+                    settled ? "runout_calibrated" : "runout_calibration_unsettled", f);
         break;
       }
       case LoopEvent::Kind::kRunoutCalibrationAborted: {
@@ -358,10 +363,12 @@ bool Records::record_runout_calibration(const LoopEvent& e, const control::Runou
   stored["format"] = kRunoutFormat;
   stored["rotor"] = config_.rotor;
   stored["calibrated"] = iso8601_utc(time);
-  stored["speed_hz"] = e.value;
+  stored["speed_hz"] = e.speed_hz;
+  stored["revolution_change"] = e.value;
   stored.update(config::runout_table_json(table, axis_names));
   nlohmann::ordered_json f = nlohmann::ordered_json::object();
-  f["speed_hz"] = e.value;
+  f["speed_hz"] = e.speed_hz;
+  f["revolution_change"] = e.value;
   f["file"] = runout_path().filename().string();
   f["table"] = stored;
   bool ok = true;

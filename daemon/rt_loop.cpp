@@ -184,6 +184,7 @@ void RtLoop::push_runout_event(LoopEvent::Kind kind, double now_s, double value)
   e.kind = kind;
   e.t_s = now_s;
   e.value = value;
+  e.speed_hz = sample_.measurement.speed_hz;
   (void)channels_.events.try_push(e);
 }
 
@@ -202,8 +203,9 @@ void RtLoop::start_runout_calibration(const supervisor::OperatorCommand& command
     why = Reason::kSpeedInvalid;
   } else if (speed_hz <= 0.0 || speed_hz > config_.runout.max_speed_hz) {
     why = Reason::kSpeedOutOfRange;
-  } else if (!std::isfinite(command.duration_s) || command.duration_s * speed_hz < 2.0) {
-    // The estimate converges in the first revolution and is averaged over the last.
+  } else if (!std::isfinite(command.duration_s) || command.duration_s * speed_hz < 3.0) {
+    // The table is the last revolution's average, taken once it differs little from the one
+    // before: that needs two whole revolutions after the first.
     why = Reason::kInvalidDuration;
   } else if (!compensation_->start_runout_calibration()) {
     why = Reason::kNoRunoutCalibration;  // e.g. a stiffness identification is running
@@ -215,9 +217,13 @@ void RtLoop::start_runout_calibration(const supervisor::OperatorCommand& command
 void RtLoop::finish_due_runout_calibration(double now_s) noexcept {
   if (runout_end_s_ < 0.0 || now_s + 0.5 * period_s_ < runout_end_s_) return;
   runout_end_s_ = -1.0;
-  if (!compensation_->finish_runout_calibration()) return;
-  if (channels_.runout != nullptr) channels_.runout->write(compensation_->runout_table());
-  push_runout_event(LoopEvent::Kind::kRunoutCalibrated, now_s, sample_.measurement.speed_hz);
+  const bool settled = compensation_->finish_runout_calibration();
+  if (settled && channels_.runout != nullptr) {
+    channels_.runout->write(compensation_->runout_table());
+  }
+  push_runout_event(
+      settled ? LoopEvent::Kind::kRunoutCalibrated : LoopEvent::Kind::kRunoutCalibrationUnsettled,
+      now_s, compensation_->runout_calibration_change());
 }
 
 void RtLoop::abort_runout_calibration_off_levitated(double now_s) noexcept {

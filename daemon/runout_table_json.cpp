@@ -28,6 +28,8 @@ std::optional<ObjectReader> read_runout_section(ObjectReader& controller_section
   calibration.eps_rad_s = runout->number("calibration_eps_rad_s", calibration.eps_rad_s, kPositive);
   calibration.theta_rad =
       runout->number("calibration_theta_deg", 180.0, Range{-360.0, 360.0}) * kDegToRad;
+  calibration.settle_tolerance =
+      runout->number("settle_tolerance", calibration.settle_tolerance, Range{1e-6, 1.0});
   if (auto why = control::runout_estimator_problem(calibration); !why.empty()) {
     runout->fail_here(std::string(why));
   }
@@ -58,7 +60,8 @@ control::RunoutTable read_runout_table(ObjectReader& r, const control::RunoutTab
   control::RunoutTable table = layout;
   (void)r.string("rotor", "");
   (void)r.string("description", "");
-  for (const char* documentation : {"source", "axes", "calibrated", "speed_hz", "format"}) {
+  for (const char* documentation :
+       {"source", "axes", "calibrated", "speed_hz", "revolution_change", "format"}) {
     if (r.has(documentation)) (void)r.raw(documentation);
   }
   auto per_axis = r.array("per_axis");

@@ -19,9 +19,10 @@
 namespace ambd::config {
 
 /// The orders and the slow-roll estimator of a "runout" section: {"orders",
-/// "calibration_eps_rad_s", "calibration_theta_deg", "table"}. Fills orders and calibration
-/// (dt_s already set); returns the section, still open, so that load_configured_runout_table
-/// can install its table once the controller exists (nullopt: no section). Throws ConfigError.
+/// "calibration_eps_rad_s", "calibration_theta_deg", "settle_tolerance", "table"}. Fills orders and
+/// calibration (dt_s already set); returns the section, still open, so that
+/// load_configured_runout_table can install its table once the controller exists (nullopt: no
+/// section). Throws ConfigError.
 [[nodiscard]] std::optional<ObjectReader> read_runout_section(
     ObjectReader& controller_section, std::vector<int>& orders,
     control::RunoutEstimatorParams& calibration);
@@ -33,8 +34,8 @@ void load_configured_runout_table(std::optional<ObjectReader>& runout,
 
 /// Reads a table in the form above into a copy of layout (its axes and orders; every order
 /// listed once per axis). Keys "rotor", "axes", "description", "source", "calibrated",
-/// "speed_hz", "format" are documentation here (a stored file's are checked by its loader). The
-/// result is valid(). Throws ConfigError "file:line: ...".
+/// "speed_hz", "revolution_change", "format" are documentation here (a stored file's are checked by
+/// its loader). The result is valid(). Throws ConfigError "file:line: ...".
 [[nodiscard]] control::RunoutTable read_runout_table(ObjectReader& r,
                                                      const control::RunoutTable& layout);
 

@@ -215,12 +215,15 @@ SimulationResult run_scenario(Scenario& s) {
     }
     if (calibration_end_s >= 0.0 && t + 0.5 * Ts >= calibration_end_s) {
       calibration_end_s = -1.0;
-      if (compensation->finish_runout_calibration()) {
-        res.events.push_back({t,
-                              "runout_calibrated",
-                              {{"table", config::runout_table_json(compensation->runout_table(),
-                                                                   plant.axis_names())}}});
+      const bool settled = compensation->finish_runout_calibration();
+      Event e{t,
+              settled ? "runout_calibrated" : "runout_calibration_unsettled",
+              {{"revolution_change", compensation->runout_calibration_change()}}};
+      if (settled) {
+        e.detail["table"] =
+            config::runout_table_json(compensation->runout_table(), plant.axis_names());
       }
+      res.events.push_back(std::move(e));
     }
     if (landing && reference.ramp_done(t)) {
       coils_on = false;

@@ -71,8 +71,12 @@ Event event_of(const daemon::LoopEvent& e) {
       }
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrated:
-      out.type = "runout_calibrated";
-      out.detail["speed_hz"] = e.value;
+    case daemon::LoopEvent::Kind::kRunoutCalibrationUnsettled:
+      out.type = e.kind == daemon::LoopEvent::Kind::kRunoutCalibrated
+                     ? "runout_calibrated"
+                     : "runout_calibration_unsettled";
+      out.detail["speed_hz"] = e.speed_hz;
+      out.detail["revolution_change"] = e.value;
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrationAborted:
       out.type = "runout_calibration_aborted";

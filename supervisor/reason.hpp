@@ -51,7 +51,7 @@ enum class Reason : std::uint8_t {
   // The daemon's refusals around the runout calibration (daemon/rt_loop.hpp).
   kCalibrating,          ///< set_speed, enable_compensation: a runout calibration is running
   kNoRunoutCalibration,  ///< calibrate_runout: the controller calibrates no runout orders
-  kInvalidDuration,      ///< calibrate_runout: duration_s not finite or under two revolutions
+  kInvalidDuration,      ///< calibrate_runout: duration_s not finite or under three revolutions
 };
 
 [[nodiscard]] std::string_view to_string(Reason reason) noexcept;

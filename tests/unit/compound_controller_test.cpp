@@ -350,7 +350,8 @@ TEST_P(FourAxes, StepAllocatesNothing) {
   const test::AllocationCounter counter;
   ASSERT_TRUE(c.start_runout_calibration());
   run(20000, 0);
-  ASSERT_TRUE(c.finish_runout_calibration());
+  (void)c.finish_runout_calibration();                 // open loop: it need not settle
+  ASSERT_TRUE(c.load_runout_table(c.runout_table()));  // so that the subtraction runs too
   ASSERT_TRUE(c.enable_compensation());
   run(60000, 20000);
   (void)c.set_notch_theta(0.1);

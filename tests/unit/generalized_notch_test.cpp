@@ -349,8 +349,11 @@ TEST(GeneralizedNotchController, CommandsCalibrationAndFallback) {
   EXPECT_FALSE(c->compensation_status().compensating);
   EXPECT_TRUE(c->start_runout_calibration());
   EXPECT_FALSE(c->enable_compensation());  // not while calibrating
-  EXPECT_TRUE(c->finish_runout_calibration());
-  EXPECT_TRUE(c->runout_table().valid());
+  EXPECT_TRUE(c->compensation_status().calibrating);
+  // No revolution measured: the estimate has not settled, nothing is taken.
+  EXPECT_FALSE(c->finish_runout_calibration());
+  EXPECT_FALSE(c->compensation_status().calibrating);
+  EXPECT_FALSE(c->runout_table().valid());
   EXPECT_TRUE(c->enable_compensation());
   EXPECT_TRUE(c->set_notch_theta(0.1));
   EXPECT_FALSE(c->set_notch_theta(std::numeric_limits<double>::infinity()));

@@ -1,13 +1,15 @@
 // The runout calibration as the daemon runs it: an operator's calibrate_runout through the RT
 // loop's command queue (the loop's own command, rt_loop.hpp). Accepted only while levitated at
 // a slow roll for at least two revolutions; while it runs the speed and the compensation are
-// held; it ends with the table in the loop's RunoutBox and a kRunoutCalibrated event, or is
-// dropped when the supervisor leaves levitated. The sim rig's plant (config/plants/paper_a.json)
+// held; it ends with the table in the loop's RunoutBox and a kRunoutCalibrated event once the
+// estimate has settled (else kRunoutCalibrationUnsettled, nothing taken), or is dropped when
+// the supervisor leaves levitated. The sim rig's plant (config/plants/paper_a.json)
 // has 0.20 um of 1x runout at 0 deg on x and -90 deg on y: the table must find it.
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -68,6 +70,7 @@ struct Bench {
       if (e.kind == LoopEvent::Kind::kReply && e.reply.id == c.id) reply = e.reply;
       if (e.kind == LoopEvent::Kind::kRunoutCalibrated) calibrated_events++;
       if (e.kind == LoopEvent::Kind::kRunoutCalibrationAborted) aborted_events++;
+      if (e.kind == LoopEvent::Kind::kRunoutCalibrationUnsettled) unsettled.push_back(e.value);
     }
     EXPECT_TRUE(reply.has_value()) << "no reply to " << supervisor::to_string(c.type);
     return reply.value_or(supervisor::CommandReply{});
@@ -77,6 +80,8 @@ struct Bench {
     while (events->try_pop(e)) {
       if (e.kind == LoopEvent::Kind::kRunoutCalibrated) calibrated_events++;
       if (e.kind == LoopEvent::Kind::kRunoutCalibrationAborted) aborted_events++;
+      if (e.kind == LoopEvent::Kind::kRunoutCalibrationUnsettled) unsettled.push_back(e.value);
+      if (e.kind == LoopEvent::Kind::kRunoutCalibrated) settled_change = e.value;
     }
   }
   void levitate_at(double speed_hz) {
@@ -94,6 +99,8 @@ struct Bench {
   }
   int calibrated_events = 0;
   int aborted_events = 0;
+  std::vector<double> unsettled;  // their revolution_change
+  double settled_change = -1.0;
 };
 
 TEST(RunoutCalibrationLoop, RefusedOutsideASlowRollWhileLevitated) {
@@ -103,8 +110,8 @@ TEST(RunoutCalibrationLoop, RefusedOutsideASlowRollWhileLevitated) {
   EXPECT_EQ(b.send(OperatorCommand::calibrate_runout(2.0)).reason, Reason::kSpeedOutOfRange);
   ASSERT_TRUE(b.send(OperatorCommand::set_speed(2.0)).accepted);
   b.run_for(0.5);
-  // 0.5 s at 2 Hz is one revolution: the average needs a converged one.
-  EXPECT_EQ(b.send(OperatorCommand::calibrate_runout(0.5)).reason, Reason::kInvalidDuration);
+  // 1 s at 2 Hz is two revolutions: the settle check compares the last two after the first.
+  EXPECT_EQ(b.send(OperatorCommand::calibrate_runout(1.0)).reason, Reason::kInvalidDuration);
   EXPECT_EQ(b.send(OperatorCommand::calibrate_runout(std::nan(""))).reason,
             Reason::kInvalidDuration);
   ASSERT_TRUE(b.send(OperatorCommand::set_speed(40.0)).accepted);
@@ -150,12 +157,32 @@ TEST(RunoutCalibrationLoop, MeasuresThePlantsRunoutAndHoldsSpeedAndCompensationM
   EXPECT_NEAR(table.amplitude_m(1, 0), 0.20e-6, 0.02e-6);
   EXPECT_NEAR(table.sine_phase_rad(0, 0) * 180.0 / kPi, 0.0, 5.0);
   EXPECT_NEAR(table.sine_phase_rad(1, 0) * 180.0 / kPi, -90.0, 5.0);
+  EXPECT_GE(b.settled_change, 0.0);
+  EXPECT_LE(b.settled_change, 0.1);  // the default settle_tolerance
   b.loop.publish_status();
   ASSERT_TRUE(b.status->try_read(s));
   EXPECT_FALSE(s.runout_calibrating);
   EXPECT_TRUE(s.runout_valid);
   // Done: the speed and the compensation are the operator's again.
   EXPECT_TRUE(b.send(OperatorCommand::set_speed(3.0)).accepted);
+}
+
+// 1.6 s at 2 Hz is three revolutions, too few for paper A's loop to settle: nothing is taken,
+// and the loop says by how much it missed.
+TEST(RunoutCalibrationLoop, AnUnsettledCalibrationLeavesTheTableAsItWas) {
+  Bench b;
+  b.levitate_at(2.0);
+  ASSERT_TRUE(b.send(OperatorCommand::calibrate_runout(1.6)).accepted);
+  b.run_for(1.7);
+  b.drain_events();
+  EXPECT_EQ(b.calibrated_events, 0);
+  ASSERT_EQ(b.unsettled.size(), 1u);
+  EXPECT_GT(b.unsettled[0], 0.1);
+  EXPECT_LT(b.unsettled[0], 1.0);
+  EXPECT_FALSE(b.compensation().runout_table().valid());
+  EXPECT_FALSE(b.compensation().compensation_status().calibrating);
+  control::RunoutTable table;
+  EXPECT_FALSE(b.runout->try_read(table));
 }
 
 TEST(RunoutCalibrationLoop, ALandingDropsTheCalibrationAndKeepsTheTableInUse) {
