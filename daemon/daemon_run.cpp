@@ -41,6 +41,12 @@ void log(const char* priority, const std::string& text) {
   std::fprintf(stderr, "%sambd: %s\n", priority, text.c_str());
 }
 
+std::string fixed(double v, int decimals) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
 std::string us(double s) {
   return std::to_string(static_cast<long>(s * 1e6 + 0.5)) + " us";
 }
@@ -79,16 +85,17 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
       log(e.reply.accepted ? kInfo : kWarning, "command " + supervisor::to_string(e.reply));
       return;
     case LoopEvent::Kind::kRunoutCalibrated:
-      log(kInfo, "runout calibrated at " + std::to_string(e.speed_hz) + " Hz, settled to " +
-                     std::to_string(100.0 * e.value) + " % per revolution");
+      log(kInfo, "t=" + std::to_string(e.t_s) + " s runout calibrated at " + fixed(e.speed_hz, 1) +
+                     " Hz: its last revolution moved " + fixed(100.0 * e.value, 1) + " %");
       return;
     case LoopEvent::Kind::kRunoutCalibrationUnsettled:
-      log(kWarning, "runout calibration not settled (still moving " +
-                        std::to_string(100.0 * e.value) +
-                        " % per revolution): the table in use stays; calibrate longer");
+      log(kWarning, "t=" + std::to_string(e.t_s) + " s runout calibration not settled: its last " +
+                        "revolution moved " + fixed(100.0 * e.value, 1) +
+                        " %; the table in use stays (calibrate longer)");
       return;
     case LoopEvent::Kind::kRunoutCalibrationAborted:
-      log(kWarning, "runout calibration dropped: the supervisor went to " +
+      log(kWarning, "t=" + std::to_string(e.t_s) + " s runout calibration dropped: the " +
+                        "supervisor went to " +
                         std::string(supervisor::to_string(static_cast<State>(e.value))));
       return;
     case LoopEvent::Kind::kNotice:
