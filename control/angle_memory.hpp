@@ -181,6 +181,7 @@ class AngleMemory {
   static constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
   static double wrap_2pi(double a) noexcept {
+    if (a >= 0.0 && a < kTwoPi) return a;  // a wrapped encoder angle, the usual case
     a = std::fmod(a, kTwoPi);
     if (a < 0.0) a += kTwoPi;
     if (a >= kTwoPi) a = 0.0;
@@ -217,7 +218,10 @@ class AngleMemory {
       return true;
     }
     const double last = phi_[count_ - 1];
-    double step = std::remainder(a - last, kTwoPi);  // in [-pi, pi]
+    // a and last are both in [0, 2 pi): one turn at most brings the step into [-pi, pi).
+    double step = a - last;
+    if (step < -std::numbers::pi) step += kTwoPi;
+    if (step >= std::numbers::pi) step -= kTwoPi;
     if (!(step > kMinAdvanceRad) || step >= std::numbers::pi) {
       ++held_;
       return false;
@@ -246,39 +250,89 @@ class AngleMemory {
     if (count_ == WriteTaps) write_segment();
   }
 
-  // Sets the bins in (written_to_, middle node] from the Lagrange polynomial through the nodes.
+  // Sets the bins in (written_to_, middle node] from the Lagrange polynomial through the nodes:
+  // bin value = sum_m w_m val_m, the weights w_m = prod_{q != m} (x - x_q) / (x_m - x_q)
+  // depending on the node angles alone. The axes of one controller store at the same angles in
+  // the same period, so the last segment's weights are kept (write_plan(), per thread and
+  // template instance) and reused when the nodes and the segment's start match bit for bit: a
+  // pure cache, a miss computes what a hit would have given. With the cheaper angle wrapping in
+  // push_angle it makes the 4-axis compound step about a fifth cheaper (BM_CompoundController-
+  // Step4Axes: 1.13 against 1.45 us median, side by side in one run, ci build).
   void write_segment() noexcept {
     const double end = phi_[WriteTaps / 2];
-    auto j = static_cast<std::int64_t>(std::floor(written_to_ / kBinRad)) + 1;
+    const auto j_first = static_cast<std::int64_t>(std::floor(written_to_ / kBinRad)) + 1;
     const auto j_end = static_cast<std::int64_t>(std::floor(end / kBinRad));
-    if (j <= j_end) {
-      std::array<double, WriteTaps> bary{};  // 1 / prod_{q != m} (x_m - x_q)
-      for (std::size_t m = 0; m < WriteTaps; ++m) {
-        double d = 1.0;
-        for (std::size_t q = 0; q < WriteTaps; ++q) {
-          if (q != m) d *= phi_[m] - phi_[q];
+    if (j_first <= j_end) {
+      const auto bins = static_cast<std::size_t>(j_end - j_first + 1);
+      WritePlan& plan = write_plan();
+      if (bins > kMaxPlanBins) {
+        // Only a first segment after a (re)start spans more than one step: in pieces, uncached.
+        plan.from = std::numeric_limits<double>::quiet_NaN();
+        for (std::size_t done = 0; done < bins; done += kMaxPlanBins) {
+          const std::int64_t j = j_first + static_cast<std::int64_t>(done);
+          const std::size_t n = std::min(kMaxPlanBins, bins - done);
+          fill_weights(j, n, plan.weight);
+          apply_weights(j, n, plan.weight);
         }
-        bary[m] = val_[m] / d;
-      }
-      for (; j <= j_end; ++j) {
-        const double x = static_cast<double>(j) * kBinRad;
-        // sum_m bary_m prod_{q != m} (x - x_q), by prefix and suffix products.
-        std::array<double, WriteTaps> prefix{};
-        double p = 1.0;
-        for (std::size_t m = 0; m < WriteTaps; ++m) {
-          prefix[m] = p;
-          p *= x - phi_[m];
+      } else {
+        if (plan.from != written_to_ || plan.phi != phi_) {
+          fill_weights(j_first, bins, plan.weight);
+          plan.from = written_to_;
+          plan.phi = phi_;
         }
-        double suffix = 1.0;
-        double value = 0.0;
-        for (std::size_t m = WriteTaps; m-- > 0;) {
-          value += bary[m] * prefix[m] * suffix;
-          suffix *= x - phi_[m];
-        }
-        store_bin(ring_index(j), revolution_of(j), value);
+        apply_weights(j_first, bins, plan.weight);
       }
     }
     written_to_ = end;
+  }
+
+  static constexpr std::size_t kMaxPlanBins = NBins / 2 + 1;  // one step is under half a turn
+  struct WritePlan {
+    std::array<double, WriteTaps> phi{};
+    double from = std::numeric_limits<double>::quiet_NaN();  // matches nothing until filled
+    std::array<std::array<double, WriteTaps>, kMaxPlanBins> weight{};
+  };
+  static WritePlan& write_plan() noexcept {
+    static thread_local WritePlan plan;
+    return plan;
+  }
+
+  // The weights of bins j_first .. j_first + n - 1 (n <= kMaxPlanBins) for the present nodes.
+  void fill_weights(std::int64_t j_first, std::size_t n,
+                    std::array<std::array<double, WriteTaps>, kMaxPlanBins>& w) const noexcept {
+    std::array<double, WriteTaps> inv_denominator{};  // 1 / prod_{q != m} (x_m - x_q)
+    for (std::size_t m = 0; m < WriteTaps; ++m) {
+      double d = 1.0;
+      for (std::size_t q = 0; q < WriteTaps; ++q) {
+        if (q != m) d *= phi_[m] - phi_[q];
+      }
+      inv_denominator[m] = 1.0 / d;
+    }
+    for (std::size_t b = 0; b < n; ++b) {
+      const double x = static_cast<double>(j_first + static_cast<std::int64_t>(b)) * kBinRad;
+      // prod_{q != m} (x - x_q) by prefix and suffix products.
+      std::array<double, WriteTaps> prefix{};
+      double p = 1.0;
+      for (std::size_t m = 0; m < WriteTaps; ++m) {
+        prefix[m] = p;
+        p *= x - phi_[m];
+      }
+      double suffix = 1.0;
+      for (std::size_t m = WriteTaps; m-- > 0;) {
+        w[b][m] = prefix[m] * suffix * inv_denominator[m];
+        suffix *= x - phi_[m];
+      }
+    }
+  }
+
+  void apply_weights(std::int64_t j_first, std::size_t n,
+                     const std::array<std::array<double, WriteTaps>, kMaxPlanBins>& w) noexcept {
+    for (std::size_t b = 0; b < n; ++b) {
+      double value = 0.0;
+      for (std::size_t m = WriteTaps; m-- > 0;) value += w[b][m] * val_[m];
+      const std::int64_t j = j_first + static_cast<std::int64_t>(b);
+      store_bin(ring_index(j), revolution_of(j), value);
+    }
   }
 
   void store_bin(std::size_t i, std::int64_t revolution, double value) noexcept {

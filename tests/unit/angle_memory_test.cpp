@@ -334,5 +334,38 @@ TEST(AngleMemory, RejectsNonFiniteAndResets) {
   EXPECT_EQ(m.previous(0.0), 0.0);
 }
 
+// The write weights are cached across memories that store at the same angles (the axes of one
+// controller): a memory's bins must be the same bit for bit whether it runs alone or between
+// others at the same angles (cache hits) and at other angles (misses), through a speed change
+// and a resync.
+TEST(AngleMemory, SharedWriteWeightsChangeNothing) {
+  using Memory = AngleMemory<256, 8>;
+  auto angle_at = [](int k, double offset) {
+    const double f_hz = k < 3000 ? 230.0 : 97.0;
+    return std::fmod(offset + 2.0 * kPi * f_hz * k * kTs, 2.0 * kPi);
+  };
+  auto input_at = [](int k) { return std::sin(0.013 * k) + 0.3 * std::cos(0.071 * k); };
+  Memory alone;
+  for (int k = 0; k < 6000; ++k) {
+    if (k == 4000) alone.resync();
+    (void)alone.accumulate(angle_at(k, 0.0), input_at(k));
+  }
+  Memory same_angles_first, shared, other_angles;
+  for (int k = 0; k < 6000; ++k) {
+    if (k == 4000) {
+      same_angles_first.resync();
+      shared.resync();
+    }
+    (void)same_angles_first.accumulate(angle_at(k, 0.0), 2.0 * input_at(k + 7));
+    (void)shared.accumulate(angle_at(k, 0.0), input_at(k));
+    (void)other_angles.accumulate(angle_at(k, 1.234), input_at(k));
+  }
+  for (int b = 0; b < 1024; ++b) {
+    const double phi = 2.0 * kPi * b / 1024.0;
+    ASSERT_EQ(shared.at(phi), alone.at(phi)) << b;
+  }
+  EXPECT_EQ(shared.previous(0.1), alone.previous(0.1));
+}
+
 }  // namespace
 }  // namespace ambd::control
