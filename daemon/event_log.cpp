@@ -71,6 +71,22 @@ std::string_view to_string(LoopNotice notice) noexcept {
   return "invalid";
 }
 
+std::string_view runout_event_type(LoopEvent::Kind kind) noexcept {
+  switch (kind) {
+    case LoopEvent::Kind::kRunoutCalibrated:
+      return "runout_calibrated";
+    case LoopEvent::Kind::kRunoutCalibrationUnsettled:
+      return "runout_calibration_unsettled";
+    case LoopEvent::Kind::kRunoutCalibrationAborted:
+      return "runout_calibration_aborted";
+    case LoopEvent::Kind::kSupervisor:
+    case LoopEvent::Kind::kReply:
+    case LoopEvent::Kind::kNotice:
+      break;
+  }
+  return "loop_event";
+}
+
 nlohmann::ordered_json fields_of(const supervisor::Event& e) {
   nlohmann::ordered_json f = nlohmann::ordered_json::object();
   f["from"] = supervisor::to_string(e.from);

@@ -32,6 +32,10 @@ using WallClock = std::chrono::system_clock;
 /// "non_finite_command", "rig_read_failed", "rig_write_failed", "overrun", "none".
 [[nodiscard]] std::string_view to_string(LoopNotice notice) noexcept;
 
+/// The line type of a runout-calibration event: "runout_calibrated",
+/// "runout_calibration_unsettled", "runout_calibration_aborted" ("loop_event" for another kind).
+[[nodiscard]] std::string_view runout_event_type(LoopEvent::Kind kind) noexcept;
+
 /// The fields of a supervisor event's line (type: to_string(EventType)): from, to
 /// (transitions), reason, command (if any), value.
 [[nodiscard]] nlohmann::ordered_json fields_of(const supervisor::Event& e);

@@ -46,14 +46,8 @@ std::vector<sim::TimedCommand> load_operator_script(
   constexpr double kLongestScript_s = 7.0 * 24.0 * 3600.0;
   for (std::size_t i = 0; i < list.size(); ++i) {
     config::ObjectReader entry = list.object(i);
-    sim::TimedCommand c = sim::read_command(entry, plant, kLongestScript_s, compensation, true);
-    if (!operator_command(c, 0)) {
-      entry.fail("command", "\"" + c.name +
-                                "\" is not an operator command (ambd run sends "
-                                "levitate, land, enable_compensation, disable_compensation, "
-                                "set_speed, reset, calibrate_runout)");
-    }
-    commands.push_back(std::move(c));
+    // Supervised form: read_command refuses everything that is not an operator command.
+    commands.push_back(sim::read_command(entry, plant, kLongestScript_s, compensation, true));
   }
   root.finish();
   std::stable_sort(

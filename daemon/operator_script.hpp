@@ -24,7 +24,8 @@ std::optional<supervisor::OperatorCommand> operator_command(const sim::TimedComm
 
 /// Reads {"description": ..., "commands": [{"t_s", "command", ...}]} (the scenario's command
 /// schema, supervised form, t_s from the daemon's start) sorted by time. Only operator
-/// commands: anything else is refused with its file:line. Throws config::ConfigError.
+/// commands: anything else is refused with its file:line (sim::read_command's supervised
+/// form). Throws config::ConfigError.
 std::vector<sim::TimedCommand> load_operator_script(
     const std::string& path, const plant::Plant& plant,
     const control::CompensationControl* compensation);

@@ -151,15 +151,13 @@ void Records::write_batch() {
         nlohmann::ordered_json f = nlohmann::ordered_json::object();
         f["speed_hz"] = e.speed_hz;
         f["revolution_change"] = e.value;
-        const bool settled = e.kind == LoopEvent::Kind::kRunoutCalibrated;
-        log_.append(e.t_s, wall_of(e.t_s),
-                    settled ? "runout_calibrated" : "runout_calibration_unsettled", f);
+        log_.append(e.t_s, wall_of(e.t_s), runout_event_type(e.kind), f);
         break;
       }
       case LoopEvent::Kind::kRunoutCalibrationAborted: {
         nlohmann::ordered_json f = nlohmann::ordered_json::object();
         f["state"] = supervisor::to_string(static_cast<State>(e.value));
-        log_.append(e.t_s, wall_of(e.t_s), "runout_calibration_aborted", f);
+        log_.append(e.t_s, wall_of(e.t_s), runout_event_type(e.kind), f);
         break;
       }
       case LoopEvent::Kind::kNotice: {
@@ -380,7 +378,7 @@ bool Records::record_runout_calibration(const LoopEvent& e, const control::Runou
     ok = false;
   }
   try {
-    log_.append(e.t_s, time, ok ? "runout_calibrated" : "runout_store_failed", f);
+    log_.append(e.t_s, time, ok ? runout_event_type(e.kind) : "runout_store_failed", f);
     log_.sync();
   } catch (const std::exception& ex) {
     report("event log", ex);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "control/compensation_control.hpp"
+#include "daemon/event_log.hpp"
 #include "daemon/fault_injector.hpp"
 #include "daemon/operator_script.hpp"
 #include "daemon/report_windows.hpp"
@@ -72,14 +73,12 @@ Event event_of(const daemon::LoopEvent& e) {
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrated:
     case daemon::LoopEvent::Kind::kRunoutCalibrationUnsettled:
-      out.type = e.kind == daemon::LoopEvent::Kind::kRunoutCalibrated
-                     ? "runout_calibrated"
-                     : "runout_calibration_unsettled";
+      out.type = std::string(daemon::runout_event_type(e.kind));
       out.detail["speed_hz"] = e.speed_hz;
       out.detail["revolution_change"] = e.value;
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrationAborted:
-      out.type = "runout_calibration_aborted";
+      out.type = std::string(daemon::runout_event_type(e.kind));
       out.detail["state"] =
           std::string(supervisor::to_string(static_cast<supervisor::State>(e.value)));
       break;

@@ -9,6 +9,7 @@
 #include <complex>
 #include <numbers>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -345,20 +346,33 @@ TEST(AngleMemory, SharedWriteWeightsChangeNothing) {
     return std::fmod(offset + 2.0 * kPi * f_hz * k * kTs, 2.0 * kPi);
   };
   auto input_at = [](int k) { return std::sin(0.013 * k) + 0.3 * std::cos(0.071 * k); };
+  // The reference on a thread of its own: its own cache, no other memory near it.
   Memory alone;
-  for (int k = 0; k < 6000; ++k) {
-    if (k == 4000) alone.resync();
-    (void)alone.accumulate(angle_at(k, 0.0), input_at(k));
-  }
+  std::thread([&] {
+    for (int k = 0; k < 6000; ++k) {
+      if (k == 4000) alone.resync();
+      (void)alone.accumulate(angle_at(k, 0.0), input_at(k));
+    }
+  }).join();
   Memory same_angles_first, shared, other_angles;
   for (int k = 0; k < 6000; ++k) {
     if (k == 4000) {
       same_angles_first.resync();
       shared.resync();
     }
-    (void)same_angles_first.accumulate(angle_at(k, 0.0), 2.0 * input_at(k + 7));
+    // In odd periods (the first write among them) the memory at other angles writes just
+    // before: the cache must miss.
+    if (k % 2 == 0) {
+      (void)same_angles_first.accumulate(angle_at(k, 0.0), 2.0 * input_at(k + 7));
+    } else {
+      (void)other_angles.accumulate(angle_at(k, 1.234), input_at(k));
+    }
     (void)shared.accumulate(angle_at(k, 0.0), input_at(k));
-    (void)other_angles.accumulate(angle_at(k, 1.234), input_at(k));
+    if (k % 2 == 0) {
+      (void)other_angles.accumulate(angle_at(k, 1.234), input_at(k));
+    } else {
+      (void)same_angles_first.accumulate(angle_at(k, 0.0), 2.0 * input_at(k + 7));
+    }
   }
   for (int b = 0; b < 1024; ++b) {
     const double phi = 2.0 * kPi * b / 1024.0;
