@@ -25,31 +25,49 @@ if(AMBD_WERROR)
   target_compile_options(ambd_warnings INTERFACE -Werror)
 endif()
 
-# Source files are globbed per directory so that adding a file never needs a CMake edit.
+# One library per room (docs/architecture.md): a file's folder says where it runs and what it
+# may touch, and the link graph below is the dependency rule. The RT rooms (control/dsp,
+# control/plant, control/controllers, supervisor, daemon/rig, daemon/rt) link neither
+# nlohmann-json nor the design code; tests/repo/include_rules.sh checks the includes too.
+# Sources are globbed per folder so that adding a file never needs a CMake edit.
+function(ambd_room target)
+  cmake_parse_arguments(ROOM "" "" "DIRS;PUBLIC;PRIVATE" ${ARGN})
+  set(sources)
+  foreach(dir IN LISTS ROOM_DIRS)
+    file(GLOB found CONFIGURE_DEPENDS ${dir}/*.cpp)
+    list(APPEND sources ${found})
+  endforeach()
+  list(FILTER sources EXCLUDE REGEX ".*/main\\.cpp$")
+  add_library(${target} STATIC ${sources})
+  target_link_libraries(${target} PUBLIC ${ROOM_PUBLIC} PRIVATE ambd_warnings ${ROOM_PRIVATE})
+endfunction()
+
 # control/: the math. Pure C++ on Eigen; no I/O, no threads, no clock.
-file(GLOB AMBD_CONTROL_SOURCES CONFIGURE_DEPENDS control/*.cpp control/plant/*.cpp)
-add_library(ambd_control STATIC ${AMBD_CONTROL_SOURCES})
-target_include_directories(ambd_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+ambd_room(ambd_dsp DIRS control/dsp PUBLIC Eigen3::Eigen)
+target_include_directories(ambd_dsp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Eigen's headers are third-party: keep their warnings out of ours.
-target_include_directories(ambd_control SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
-target_link_libraries(ambd_control PUBLIC Eigen3::Eigen PRIVATE ambd_warnings)
-target_compile_definitions(ambd_control PUBLIC EIGEN_MPL2_ONLY)
+target_include_directories(ambd_dsp SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
+target_compile_definitions(ambd_dsp PUBLIC EIGEN_MPL2_ONLY)
+ambd_room(ambd_plant DIRS control/plant PUBLIC ambd_dsp)
+ambd_room(ambd_controllers DIRS control/controllers PUBLIC ambd_dsp ambd_plant)
+ambd_room(ambd_design DIRS control/design PUBLIC ambd_controllers)
 
-# supervisor/: the state machine that decides what the controller may do. Pure logic on an
-# injected clock; includes only control/ headers.
-file(GLOB AMBD_SUPERVISOR_SOURCES CONFIGURE_DEPENDS supervisor/*.cpp)
-add_library(ambd_supervisor STATIC ${AMBD_SUPERVISOR_SOURCES})
-target_link_libraries(ambd_supervisor PUBLIC ambd_control PRIVATE ambd_warnings)
+# supervisor/: the state machine. Pure logic on an injected clock.
+ambd_room(ambd_supervisor DIRS supervisor PUBLIC ambd_dsp)
 
-# daemon/: config, scenarios, the simulator, the CLI.
-file(GLOB AMBD_DAEMON_SOURCES CONFIGURE_DEPENDS daemon/*.cpp)
-list(FILTER AMBD_DAEMON_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
-add_library(ambd_daemon STATIC ${AMBD_DAEMON_SOURCES})
-target_link_libraries(ambd_daemon PUBLIC ambd_control ambd_supervisor nlohmann_json::nlohmann_json
-                                  Threads::Threads
-                                  PRIVATE ambd_warnings PkgConfig::LIBSYSTEMD)
-target_compile_definitions(ambd_daemon PUBLIC
-                           AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# daemon/rig and daemon/rt: what the RT thread runs around the controller.
+ambd_room(ambd_rig DIRS daemon/rig PUBLIC ambd_plant)
+ambd_room(ambd_rt DIRS daemon/rt PUBLIC ambd_controllers ambd_supervisor ambd_rig Threads::Threads)
+
+# daemon/config, daemon/records, daemon/sim: off the RT thread (JSON, files, the simulator).
+ambd_room(ambd_config DIRS daemon/config
+          PUBLIC ambd_rt ambd_design nlohmann_json::nlohmann_json)
+target_compile_definitions(ambd_config PUBLIC AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+ambd_room(ambd_records DIRS daemon/records PUBLIC ambd_config)
+ambd_room(ambd_sim DIRS daemon/sim PUBLIC ambd_config ambd_records)
+
+# daemon/: the process (run, systemd); main.cpp is the executable.
+ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim PRIVATE PkgConfig::LIBSYSTEMD)
 
 add_executable(ambd daemon/main.cpp)
 target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)

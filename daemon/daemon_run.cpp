@@ -16,13 +16,13 @@
 #include <thread>
 #include <vector>
 
-#include "control/compensation_control.hpp"
-#include "daemon/daemon_config.hpp"
-#include "daemon/operator_script.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/records.hpp"
-#include "daemon/rt_loop.hpp"
-#include "daemon/sim_rig.hpp"
+#include "control/controllers/compensation_control.hpp"
+#include "daemon/config/daemon_config.hpp"
+#include "daemon/config/operator_script.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/records/records.hpp"
+#include "daemon/rt/rt_loop.hpp"
+#include "daemon/rig/sim_rig.hpp"
 #include "daemon/systemd_notify.hpp"
 #include "supervisor/supervisor.hpp"
 
@@ -139,15 +139,15 @@ int run_daemon(const RunOptions& options) {
                  records.state_dir().string());
 
   // Checked now, against the plant and controller, so a bad script stops the start (exit 2).
-  const std::vector<sim::TimedCommand> script =
+  const std::vector<config::TimedCommand> script =
       options.script_path.empty()
-          ? std::vector<sim::TimedCommand>{}
+          ? std::vector<config::TimedCommand>{}
           : load_operator_script(
                 options.script_path, *cfg.plant,
                 dynamic_cast<const control::CompensationControl*>(cfg.controller.get()));
   const bool script_levitates =
       std::any_of(script.begin(), script.end(),
-                  [](const sim::TimedCommand& c) { return c.kind == sim::CommandKind::kLevitate; });
+                  [](const config::TimedCommand& c) { return c.kind == config::CommandKind::kLevitate; });
   std::size_t next_script_command = 0;
 
   // The rotor's calibrated runout, if it was calibrated before (a corrupt or mismatched file
@@ -280,7 +280,7 @@ int run_daemon(const RunOptions& options) {
     }
     while (!shutting_down && next_script_command < script.size() &&
            script[next_script_command].t_s <= seconds_since(started)) {
-      const sim::TimedCommand& c = script[next_script_command++];
+      const config::TimedCommand& c = script[next_script_command++];
       const auto command = operator_command(c, next_id++);
       const bool queued = command && commands->try_push(*command);
       log(queued ? kInfo : kWarning,

@@ -10,7 +10,7 @@ namespace ambd::daemon {
 struct RunOptions {
   std::string config_path;           ///< default kDefaultConfigFile
   bool levitate = false;             ///< send levitate as the first operator command
-  /// Operator commands to send at their times from the start (daemon/operator_script.hpp).
+  /// Operator commands to send at their times from the start (daemon/config/operator_script.hpp).
   std::string script_path;
   std::optional<double> duration_s;  ///< overrides the config's duration_s
   /// After SIGTERM/SIGINT (or the duration): how long to wait for the landing to reach idle.

@@ -7,14 +7,14 @@
 
 #include <CLI/CLI.hpp>
 
-#include "daemon/daemon_config.hpp"
+#include "daemon/config/daemon_config.hpp"
 #include "daemon/daemon_run.hpp"
-#include "daemon/harmonic_analysis.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/loop_design.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
-#include "daemon/simulator.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/sim/loop_design.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "daemon/sim/simulator.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "daemon/rt_loop.hpp"
+#include "daemon/rt/rt_loop.hpp"
 
 namespace ambd::daemon {
 

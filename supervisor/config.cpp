@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "control/axes.hpp"
+#include "control/dsp/axes.hpp"
 #include "supervisor/theta_schedule.hpp"
 
 namespace ambd::supervisor {

@@ -1,12 +1,12 @@
 #pragma once
 // Everything the supervisor is configured with, with the defaults docs/supervisor.md lists.
-// daemon/supervisor_config.hpp reads it from JSON; config_problem() is the one validator.
+// daemon/config/supervisor_config.hpp reads it from JSON; config_problem() is the one validator.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "control/iso14839.hpp"
+#include "control/dsp/iso14839.hpp"
 #include "supervisor/state.hpp"
 
 namespace ambd::supervisor {

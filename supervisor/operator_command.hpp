@@ -20,7 +20,7 @@ enum class CommandType : std::uint8_t {
   kSetSpeed,             ///< the motor speed target [Hz], while levitated (any mode)
   kReset,                ///< faulted -> idle
   /// A slow-roll runout calibration for duration_s, while levitated: the daemon's loop runs it
-  /// (daemon/rt_loop.hpp), the supervisor's table has no row for it.
+  /// (daemon/rt/rt_loop.hpp), the supervisor's table has no row for it.
   kCalibrateRunout,
 };
 

@@ -48,7 +48,7 @@ enum class Reason : std::uint8_t {
   kInvalidParts,  ///< enable_compensation: no part, or stiffness without notch
   kPreempted,     ///< an automatic transition happened in the same period
   kNotRealtime,   ///< levitate: a real rig without real-time scheduling (daemon's rule)
-  // The daemon's refusals around the runout calibration (daemon/rt_loop.hpp).
+  // The daemon's refusals around the runout calibration (daemon/rt/rt_loop.hpp).
   kCalibrating,          ///< set_speed, enable_compensation: a runout calibration is running
   kNoRunoutCalibration,  ///< calibrate_runout: the controller calibrates no runout orders
   kInvalidDuration,      ///< calibrate_runout: duration_s not finite or under three revolutions

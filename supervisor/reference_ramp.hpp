@@ -3,7 +3,7 @@
 // (touchdown position -> centre) and the landing (present reference -> touchdown position).
 #include <algorithm>
 
-#include "control/axes.hpp"
+#include "control/dsp/axes.hpp"
 #include "supervisor/clock.hpp"
 
 namespace ambd::supervisor {

@@ -40,8 +40,8 @@
 #include <cstdint>
 #include <optional>
 
-#include "control/axes.hpp"
-#include "control/iso14839.hpp"
+#include "control/dsp/axes.hpp"
+#include "control/dsp/iso14839.hpp"
 #include "supervisor/alarm.hpp"
 #include "supervisor/alarm_latch.hpp"
 #include "supervisor/config.hpp"

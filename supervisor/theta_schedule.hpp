@@ -1,7 +1,7 @@
 #pragma once
 // The notch phase theta as a function of the measured speed: a table interpolated linearly,
 // never extrapolated (outside the table the compensation is switched off). theta must follow
-// the speed because arg S1(j Omega) does (control/adaptive_notch.hpp: stable for
+// the speed because arg S1(j Omega) does (control/controllers/adaptive_notch.hpp: stable for
 // |arg S1 + theta| < 90 deg). A schedule for a modal notch (two bearing planes, one notch per
 // rotor mode) carries the conical mode's phase beside it, interpolated the same way.
 #include <array>

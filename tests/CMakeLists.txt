@@ -29,3 +29,7 @@ add_test(NAME systemd_unit
 
 add_test(NAME no_merge_markers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_merge_markers.sh ${PROJECT_SOURCE_DIR})
+
+# The layout's dependency rule on every #include (docs/architecture.md).
+add_test(NAME include_rules
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/include_rules.sh ${PROJECT_SOURCE_DIR})

@@ -2,12 +2,12 @@
 // A plant whose bearing coils can be switched off axis by axis. For a bearing whose bias flux
 // comes from a bias current in its coils (models A and C), an axis with its amplifiers
 // disabled carries neither bias nor control current: its magnetic force, the negative
-// stiffness k_x d included, vanishes. The sim rig (daemon/sim_rig.hpp) reaches it with
+// stiffness k_x d included, vanishes. The sim rig (daemon/rig/sim_rig.hpp) reaches it with
 // dynamic_cast from a plant::Plant; a plant without it (model B: the permanent magnet's bias
 // stays) only loses the coil current.
 #include <array>
 
-#include "control/axes.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::plant {
 

@@ -5,7 +5,7 @@
 #include <span>
 #include <string>
 
-#include "control/axes.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::plant {
 

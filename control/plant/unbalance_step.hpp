@@ -1,6 +1,6 @@
 #pragma once
 // A plant whose unbalance can change while it runs: a blade loss, or a balancing mass thrown
-// off. The fault injector (daemon/fault_injector.hpp) reaches it with dynamic_cast from a
+// off. The fault injector (daemon/rig/fault_injector.hpp) reaches it with dynamic_cast from a
 // plant::Plant, as analysis code reaches Linearisable.
 namespace ambd::plant {
 

@@ -8,8 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "control/compound_controller.hpp"
-#include "control/pid.hpp"
+#include "control/controllers/compound_controller.hpp"
+#include "control/controllers/pid.hpp"
 
 #include "../unit/paper_a_compound_params.hpp"
 

@@ -10,11 +10,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "control/generalized_notch.hpp"
-#include "control/generalized_notch_controller.hpp"
-#include "daemon/controller_factory.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
+#include "control/controllers/generalized_notch.hpp"
+#include "control/controllers/generalized_notch_controller.hpp"
+#include "daemon/config/controller_factory.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
 
 namespace ambd::control {
 namespace {

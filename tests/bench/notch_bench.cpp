@@ -5,9 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "control/adaptive_notch.hpp"
-#include "control/angle_memory.hpp"
-#include "control/notch_divergence_monitor.hpp"
+#include "control/controllers/adaptive_notch.hpp"
+#include "control/controllers/angle_memory.hpp"
+#include "control/controllers/notch_divergence_monitor.hpp"
 
 namespace {
 

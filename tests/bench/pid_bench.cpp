@@ -3,8 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "control/pid.hpp"
-#include "control/pid_controller.hpp"
+#include "control/controllers/pid.hpp"
+#include "control/controllers/pid_controller.hpp"
 
 #include "../unit/paper_a_compound_params.hpp"
 

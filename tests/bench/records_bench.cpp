@@ -9,10 +9,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include "daemon/atomic_file.hpp"
-#include "daemon/event_log.hpp"
-#include "daemon/persistent_counters.hpp"
-#include "daemon/trip_capture.hpp"
+#include "daemon/records/atomic_file.hpp"
+#include "daemon/records/event_log.hpp"
+#include "daemon/records/persistent_counters.hpp"
+#include "daemon/records/trip_capture.hpp"
 
 namespace {
 

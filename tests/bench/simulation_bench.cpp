@@ -2,8 +2,8 @@
 // 10 kHz, per plant model, through the same code path as `ambd simulate`.
 #include <benchmark/benchmark.h>
 
-#include "daemon/scenario.hpp"
-#include "daemon/simulator.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "daemon/sim/simulator.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // notch depth at integer and non-integer samples per revolution, tracking through a speed ramp,
 // its frequency response against paper A eqs (14)/(15), and the sign convention of its
 // stability condition in a closed loop.
-#include "control/adaptive_notch.hpp"
+#include "control/controllers/adaptive_notch.hpp"
 
 #include <cmath>
 #include <complex>

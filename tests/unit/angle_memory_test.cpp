@@ -3,7 +3,7 @@
 // bins, each averaged over where the bins fall), the steady-state gain 1/|1 - a_f G_h
 // e^{-j 2 pi h}| at harmonics and between them, and that one revolution ago means one
 // revolution ago at any speed.
-#include "control/angle_memory.hpp"
+#include "control/controllers/angle_memory.hpp"
 
 #include <cmath>
 #include <complex>

@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "daemon/atomic_file.hpp"
+#include "daemon/records/atomic_file.hpp"
 
 namespace {
 

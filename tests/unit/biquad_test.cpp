@@ -1,4 +1,4 @@
-#include "control/biquad.hpp"
+#include "control/dsp/biquad.hpp"
 
 #include <cmath>
 #include <limits>

@@ -5,7 +5,7 @@
 // slow-roll calibration measures the plant's runout; a wrong notch phase is caught and the
 // controller falls back to PID with the rotor still levitated; the hand-over is bumpless; and a
 // period allocates nothing.
-#include "control/compound_controller.hpp"
+#include "control/controllers/compound_controller.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,12 +9,12 @@
 
 #include <gtest/gtest.h>
 
-#include "control/compound_controller.hpp"
-#include "control/loop_analysis.hpp"
+#include "control/controllers/compound_controller.hpp"
+#include "control/design/loop_analysis.hpp"
 #include "control/plant/point_mass_plant.hpp"
-#include "daemon/controller_factory.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
+#include "daemon/config/controller_factory.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
 
 namespace ambd::control {
 namespace {

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "control/compound_controller.hpp"
-#include "daemon/controller_factory.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
+#include "control/controllers/compound_controller.hpp"
+#include "daemon/config/controller_factory.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
 
 namespace ambd::config {
 namespace {
@@ -145,7 +145,7 @@ TEST(CompoundScenario, WindowSeriesExpandsIntoBackToBackWindows) {
   EXPECT_NEAR(last_to, 8.0, 1e-9);
   bool calibrate = false;
   for (const auto& c : s.commands) {
-    if (c.kind == sim::CommandKind::kCalibrateRunout) {
+    if (c.kind == config::CommandKind::kCalibrateRunout) {
       calibrate = true;
       EXPECT_DOUBLE_EQ(c.duration_s, 3.0);
     }

@@ -1,7 +1,8 @@
 // Paper B's decoupling controller in closed loop with model B (one sample of computation
 // delay, as `ambd simulate` runs it): decoupling on the nominal plant, the model deliberately
 // wrong, the guards, and the PID fallback.
-#include "control/decoupled_lqr_controller.hpp"
+#include "control/controllers/decoupled_lqr_controller.hpp"
+#include "control/design/decoupled_lqr_design.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,7 +34,7 @@ DecoupledLqrController decoupled(double disturbance_bandwidth_rad_s = 0.0,
   DecoupledLqrParams p;
   p.form = form;
   p.disturbance_bandwidth_rad_s = disturbance_bandwidth_rad_s;
-  return DecoupledLqrController(p, paper_b_pid(), kGravityBias, kTs);
+  return make_decoupled_lqr_controller(p, paper_b_pid(), kGravityBias, kTs);
 }
 
 // The passive-stiffness perturbation is 10 % of the nominal negative stiffness k_x(0, 0)
@@ -272,7 +273,7 @@ TEST(DecoupledLqrController, FallbackTracksAndTakesOverBumplessly) {
 TEST(DecoupledLqrController, LimitsTheOutputAndReportsSaturation) {
   DecoupledLqrParams p;
   p.output_limit_A = 0.5;
-  DecoupledLqrController dec(p, paper_b_pid(), kGravityBias, kTs);
+  DecoupledLqrController dec = make_decoupled_lqr_controller(p, paper_b_pid(), kGravityBias, kTs);
   Measurement m;
   m.current_A = {0.0, 0.17, 0.0, 0.0};
   AxisArray out{};
@@ -290,13 +291,13 @@ TEST(DecoupledLqrController, LimitsTheOutputAndReportsSaturation) {
 TEST(DecoupledLqrController, RejectsUnusableParameters) {
   DecoupledLqrParams p;
   p.output_limit_A = 0.0;
-  EXPECT_THROW(DecoupledLqrController(p, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
+  EXPECT_THROW((void)make_decoupled_lqr_controller(p, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
   DecoupledLqrParams q;
   q.delay_samples = 9;
-  EXPECT_THROW(DecoupledLqrController(q, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
+  EXPECT_THROW((void)make_decoupled_lqr_controller(q, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
   DecoupledLqrParams r;
   r.observer_bandwidth_rad_s = -1.0;
-  EXPECT_THROW(DecoupledLqrController(r, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
+  EXPECT_THROW((void)make_decoupled_lqr_controller(r, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
 }
 
 }  // namespace

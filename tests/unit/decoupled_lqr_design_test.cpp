@@ -1,5 +1,5 @@
 // The decoupled axes' design model and LQR, and the observer's gains and convergence.
-#include "control/decoupled_lqr_design.hpp"
+#include "control/design/decoupled_lqr_design.hpp"
 
 #include <cmath>
 #include <complex>
@@ -8,10 +8,10 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
-#include "control/hybrid_bearing_inverse.hpp"
-#include "control/hybrid_bearing_observer.hpp"
+#include "control/controllers/hybrid_bearing_inverse.hpp"
+#include "control/controllers/hybrid_bearing_observer.hpp"
 #include "control/plant/model_b.hpp"
-#include "control/state_space.hpp"
+#include "control/dsp/state_space.hpp"
 
 namespace ambd::control {
 namespace {

@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "control/decoupled_lqr_controller.hpp"
-#include "daemon/controller_factory.hpp"
+#include "control/controllers/decoupled_lqr_controller.hpp"
+#include "daemon/config/controller_factory.hpp"
 
 namespace ambd::config {
 namespace {

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "control/transfer_function.hpp"
+#include "control/dsp/transfer_function.hpp"
 
 namespace ambd::test {
 

@@ -1,4 +1,4 @@
-// Each injector of daemon/fault_injector.hpp really happens: the sample, the command or the
+// Each injector of daemon/rig/fault_injector.hpp really happens: the sample, the command or the
 // plant shows it, only while it is active, and the healthy signal comes back after it.
 #include <cmath>
 #include <memory>
@@ -9,8 +9,8 @@
 
 #include "allocation_counter.hpp"
 #include "control/plant/point_mass_plant.hpp"
-#include "daemon/fault_injector.hpp"
-#include "daemon/sim_rig.hpp"
+#include "daemon/rig/fault_injector.hpp"
+#include "daemon/rig/sim_rig.hpp"
 
 namespace ambd::daemon {
 namespace {

@@ -1,4 +1,4 @@
-#include "control/first_order.hpp"
+#include "control/dsp/first_order.hpp"
 
 #include <cmath>
 #include <complex>
@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "control/transfer_function.hpp"
+#include "control/dsp/transfer_function.hpp"
 
 namespace ambd::control {
 namespace {

@@ -1,4 +1,4 @@
-#include "control/frequency_response.hpp"
+#include "control/design/frequency_response.hpp"
 
 #include <cmath>
 #include <complex>

@@ -1,6 +1,6 @@
-// The live gain-change check (control/gain_change_validator.hpp) on the shipped compound
+// The live gain-change check (control/design/gain_change_validator.hpp) on the shipped compound
 // controller and model A at 200 Hz.
-#include "control/gain_change_validator.hpp"
+#include "control/design/gain_change_validator.hpp"
 
 #include <cmath>
 #include <limits>
@@ -10,10 +10,10 @@
 
 #include <gtest/gtest.h>
 
-#include "control/harmonic_stability.hpp"
-#include "daemon/harmonic_analysis.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
+#include "control/design/harmonic_stability.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
 
 namespace ambd::control {
 namespace {

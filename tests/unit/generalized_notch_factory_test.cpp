@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "control/generalized_notch_controller.hpp"
-#include "daemon/controller_factory.hpp"
-#include "daemon/json_reader.hpp"
+#include "control/controllers/generalized_notch_controller.hpp"
+#include "daemon/config/controller_factory.hpp"
+#include "daemon/config/json_reader.hpp"
 
 namespace ambd::config {
 namespace {

@@ -13,15 +13,15 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "control/generalized_notch.hpp"
-#include "control/generalized_notch_controller.hpp"
-#include "control/generalized_notch_design.hpp"
-#include "control/loop_analysis.hpp"
-#include "control/pid_controller.hpp"
+#include "control/controllers/generalized_notch.hpp"
+#include "control/controllers/generalized_notch_controller.hpp"
+#include "control/design/generalized_notch_design.hpp"
+#include "control/design/loop_analysis.hpp"
+#include "control/controllers/pid_controller.hpp"
 #include "control/plant/point_mass_plant.hpp"
-#include "daemon/controller_factory.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
+#include "daemon/config/controller_factory.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
 
 namespace ambd::control {
 namespace {

@@ -1,6 +1,6 @@
-// The modal reduction of a two-plane rotor (control/modal_reduction.hpp) against analytic
-// channels, and the per-mode harmonic analysis of model C (daemon/harmonic_analysis.hpp).
-#include "control/modal_reduction.hpp"
+// The modal reduction of a two-plane rotor (control/design/modal_reduction.hpp) against analytic
+// channels, and the per-mode harmonic analysis of model C (daemon/sim/harmonic_analysis.hpp).
+#include "control/design/modal_reduction.hpp"
 
 #include <cmath>
 #include <complex>
@@ -10,14 +10,14 @@
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 
-#include "control/compound_controller.hpp"
-#include "control/harmonic_stability.hpp"
+#include "control/controllers/compound_controller.hpp"
+#include "control/design/harmonic_stability.hpp"
 #include "control/plant/rigid_rotor_plant.hpp"
-#include "daemon/harmonic_analysis.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_factory.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_factory.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
 
 namespace ambd::control {
 namespace {

@@ -1,8 +1,8 @@
 // Paper A's stability conditions and the eigenvalue theta map on our model of its rig
-// (control/harmonic_stability.hpp), against the paper's design claims where they are consistent
+// (control/design/harmonic_stability.hpp), against the paper's design claims where they are consistent
 // and against the reference model (shared/reference/model-check/REPORT.md A3, A5) where they
 // are not.
-#include "control/harmonic_stability.hpp"
+#include "control/design/harmonic_stability.hpp"
 
 #include <cmath>
 #include <complex>
@@ -10,12 +10,12 @@
 
 #include <gtest/gtest.h>
 
-#include "control/adaptive_notch.hpp"
+#include "control/controllers/adaptive_notch.hpp"
 
-#include "daemon/harmonic_analysis.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
 
 namespace ambd::control {
 namespace {

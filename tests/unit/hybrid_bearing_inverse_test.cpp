@@ -1,6 +1,6 @@
 // The force part of paper B's inverse (eq 13) against the bearing's own forward force (eqs 3-6)
 // and against eq (13) as the paper writes it; and its determinant guard.
-#include "control/hybrid_bearing_inverse.hpp"
+#include "control/controllers/hybrid_bearing_inverse.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "control/iso14839.hpp"
+#include "control/dsp/iso14839.hpp"
 
 #include <cmath>
 

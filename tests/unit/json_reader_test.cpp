@@ -1,4 +1,4 @@
-#include "daemon/json_reader.hpp"
+#include "daemon/config/json_reader.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
 // The loop figures recorded in the controller files are the ones the code computes, and they
 // agree with the independent reading of the papers (shared/reference/model-check/REPORT.md).
-#include "daemon/loop_design.hpp"
+#include "daemon/sim/loop_design.hpp"
 
 #include <gtest/gtest.h>
 
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
 
 namespace ambd::daemon {
 namespace {

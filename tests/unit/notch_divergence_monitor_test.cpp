@@ -4,7 +4,7 @@
 // eps |S| (adaptive_notch_test checks those rates). The monitor must trip on the divergent loop
 // and stay quiet on convergent ones, including noise, other tones, a disturbance step and a speed
 // ramp.
-#include "control/notch_divergence_monitor.hpp"
+#include "control/controllers/notch_divergence_monitor.hpp"
 
 #include <cmath>
 #include <complex>
@@ -14,7 +14,7 @@
 
 #include <gtest/gtest.h>
 
-#include "control/adaptive_notch.hpp"
+#include "control/controllers/adaptive_notch.hpp"
 
 namespace ambd::control {
 namespace {

@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "control/adaptive_notch.hpp"
-#include "control/angle_memory.hpp"
-#include "control/notch_divergence_monitor.hpp"
+#include "control/controllers/adaptive_notch.hpp"
+#include "control/controllers/angle_memory.hpp"
+#include "control/controllers/notch_divergence_monitor.hpp"
 
 namespace ambd::control {
 namespace {

@@ -4,8 +4,8 @@
 // tuned RC, notch and staging), for the closed-loop tests on model A at 10 kHz.
 #include <numbers>
 
-#include "control/compound_controller.hpp"
-#include "control/pid.hpp"
+#include "control/controllers/compound_controller.hpp"
+#include "control/controllers/pid.hpp"
 
 namespace ambd::test {
 

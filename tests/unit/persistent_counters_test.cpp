@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "daemon/json_reader.hpp"
-#include "daemon/persistent_counters.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/records/persistent_counters.hpp"
 
 namespace {
 

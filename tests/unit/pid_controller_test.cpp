@@ -1,4 +1,4 @@
-#include "control/pid_controller.hpp"
+#include "control/controllers/pid_controller.hpp"
 
 #include <array>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "control/pid.hpp"
+#include "control/controllers/pid.hpp"
 
 #include <algorithm>
 #include <cmath>

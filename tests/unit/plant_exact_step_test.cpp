@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "control/pid_controller.hpp"
+#include "control/controllers/pid_controller.hpp"
 #include "control/plant/exact_linear_step.hpp"
 #include "control/plant/point_mass_plant.hpp"
 #include "control/plant/rigid_rotor_plant.hpp"

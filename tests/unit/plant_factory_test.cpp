@@ -1,5 +1,5 @@
 // The plant factory: config keys, strictness, overrides, placement and disturbances.
-#include "daemon/plant_factory.hpp"
+#include "daemon/config/plant_factory.hpp"
 
 #include <cmath>
 #include <filesystem>

@@ -6,7 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "control/plant/model_b.hpp"
-#include "daemon/plant_factory.hpp"
+#include "daemon/config/plant_factory.hpp"
 
 namespace ambd::daemon {
 namespace {

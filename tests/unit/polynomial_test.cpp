@@ -1,4 +1,4 @@
-#include "control/polynomial.hpp"
+#include "control/dsp/polynomial.hpp"
 
 #include <algorithm>
 #include <complex>

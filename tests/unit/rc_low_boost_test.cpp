@@ -10,11 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "control/harmonic_loop_model.hpp"
-#include "control/polynomial.hpp"
-#include "control/repetitive_controller.hpp"
-#include "control/second_order_sections.hpp"
-#include "control/transfer_function.hpp"
+#include "control/design/harmonic_loop_model.hpp"
+#include "control/dsp/polynomial.hpp"
+#include "control/controllers/repetitive_controller.hpp"
+#include "control/dsp/second_order_sections.hpp"
+#include "control/dsp/transfer_function.hpp"
 
 namespace ambd::control {
 namespace {

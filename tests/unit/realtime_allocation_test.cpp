@@ -11,12 +11,12 @@
 #include <Eigen/Core>
 
 #include "allocation_counter.hpp"
-#include "control/biquad.hpp"
-#include "control/first_order.hpp"
-#include "control/pid.hpp"
-#include "control/pid_controller.hpp"
-#include "control/second_order_sections.hpp"
-#include "control/transfer_function.hpp"
+#include "control/dsp/biquad.hpp"
+#include "control/dsp/first_order.hpp"
+#include "control/controllers/pid.hpp"
+#include "control/controllers/pid_controller.hpp"
+#include "control/dsp/second_order_sections.hpp"
+#include "control/dsp/transfer_function.hpp"
 
 namespace ambd::control {
 namespace {

@@ -16,11 +16,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "daemon/daemon_config.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/realtime_policy.hpp"
-#include "daemon/rt_loop.hpp"
-#include "daemon/sim_rig.hpp"
+#include "daemon/config/daemon_config.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/rt/realtime_policy.hpp"
+#include "daemon/rt/rt_loop.hpp"
+#include "daemon/rig/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::daemon {

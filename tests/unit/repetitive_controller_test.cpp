@@ -2,7 +2,7 @@
 // image of G1' G2^2 Q with the lead, its DC block leaves no DC, and in a loop each harmonic
 // shrinks per revolution by exactly the contraction |a_f + C(w) S0(w)| it predicts, at whole and
 // fractional numbers of samples per revolution.
-#include "control/repetitive_controller.hpp"
+#include "control/controllers/repetitive_controller.hpp"
 
 #include <cmath>
 #include <complex>

@@ -1,7 +1,7 @@
 // The Riccati solvers against closed-form solutions: the double integrator (continuous: P and K
 // in closed form; discrete: closed-loop poles from the return-difference equation) and scalar
 // systems, plus the failure cases.
-#include "control/riccati.hpp"
+#include "control/design/riccati.hpp"
 
 #include <cmath>
 #include <complex>

@@ -10,9 +10,9 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "daemon/event_queue.hpp"
-#include "daemon/param_mailbox.hpp"
-#include "daemon/spsc_ring.hpp"
+#include "daemon/rt/event_queue.hpp"
+#include "daemon/rt/param_mailbox.hpp"
+#include "daemon/rt/spsc_ring.hpp"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "daemon/daemon_config.hpp"
-#include "daemon/fault_injector.hpp"
-#include "daemon/rt_loop.hpp"
-#include "daemon/sim_rig.hpp"
+#include "daemon/config/daemon_config.hpp"
+#include "daemon/rig/fault_injector.hpp"
+#include "daemon/rt/rt_loop.hpp"
+#include "daemon/rig/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::daemon {

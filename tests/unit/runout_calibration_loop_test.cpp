@@ -14,10 +14,10 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "control/compensation_control.hpp"
-#include "daemon/daemon_config.hpp"
-#include "daemon/rt_loop.hpp"
-#include "daemon/sim_rig.hpp"
+#include "control/controllers/compensation_control.hpp"
+#include "daemon/config/daemon_config.hpp"
+#include "daemon/rt/rt_loop.hpp"
+#include "daemon/rig/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::daemon {

@@ -1,7 +1,7 @@
 // Runout table and slow-roll estimator: the table reproduces the plant's runout form, and the
 // estimator converges at its design rate onto the runout, with the ripple of orders it does not
 // calibrate removed by the revolution average.
-#include "control/runout_calibration.hpp"
+#include "control/controllers/runout_calibration.hpp"
 
 #include <array>
 #include <cmath>

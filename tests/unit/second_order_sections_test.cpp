@@ -1,4 +1,4 @@
-#include "control/second_order_sections.hpp"
+#include "control/dsp/second_order_sections.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "control/polynomial.hpp"
-#include "control/transfer_function.hpp"
+#include "control/dsp/polynomial.hpp"
+#include "control/dsp/transfer_function.hpp"
 #include "discrete_simulation.hpp"
 
 namespace ambd::control {

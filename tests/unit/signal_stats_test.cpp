@@ -1,4 +1,4 @@
-#include "control/signal_stats.hpp"
+#include "control/dsp/signal_stats.hpp"
 
 #include <cmath>
 #include <numbers>

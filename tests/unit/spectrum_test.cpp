@@ -1,4 +1,4 @@
-#include "control/spectrum.hpp"
+#include "control/dsp/spectrum.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "control/decibel.hpp"
+#include "control/dsp/decibel.hpp"
 
 namespace ambd::control {
 namespace {

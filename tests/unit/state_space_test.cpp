@@ -1,4 +1,4 @@
-#include "control/state_space.hpp"
+#include "control/dsp/state_space.hpp"
 
 #include <cmath>
 #include <complex>
@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "control/polynomial.hpp"
-#include "control/transfer_function.hpp"
+#include "control/dsp/polynomial.hpp"
+#include "control/dsp/transfer_function.hpp"
 
 namespace ambd::control {
 namespace {

@@ -1,5 +1,5 @@
 // Step-response figures against the closed-form response of a damped second-order system.
-#include "control/step_response.hpp"
+#include "control/design/step_response.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -1,7 +1,7 @@
 // Displacement-stiffness compensation: the direct form is the exact static map of eq (26); the
 // resonant form of eq (23), with the current following its target, drives the synchronous force
 // k_x x + k_i i to zero at the rate eps1 / 2 it is designed for.
-#include "control/stiffness_compensation.hpp"
+#include "control/controllers/stiffness_compensation.hpp"
 
 #include <cmath>
 #include <complex>

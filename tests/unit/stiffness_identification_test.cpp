@@ -1,11 +1,11 @@
-// On-line identification of k_x and k_i (control/stiffness_identification.hpp), against the
+// On-line identification of k_x and k_i (control/controllers/stiffness_identification.hpp), against the
 // analytic bearing axis m x'' = k_x x + k_i i: the least-squares solve recovers the stiffness
 // from exact phasors; the identifier's exact-bin Hann DFT recovers it from sampled tones with a
 // large synchronous tone and an offset beside them; and the compound controller, in closed loop
 // with model A under its PID at 200 Hz, identifies a plant 20 % off its design (all four sign
 // combinations) within 1 % noise-free and within 3 % with the sensor noise on, adopts it for
 // its stiffness compensation, and allocates nothing while doing it.
-#include "control/stiffness_identification.hpp"
+#include "control/controllers/stiffness_identification.hpp"
 
 #include <cmath>
 #include <complex>
@@ -15,7 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
-#include "control/compound_controller.hpp"
+#include "control/controllers/compound_controller.hpp"
 #include "control/plant/point_mass_plant.hpp"
 #include "paper_a_compound_params.hpp"
 

@@ -10,13 +10,13 @@
 
 #include <gtest/gtest.h>
 
-#include "control/compound_controller.hpp"
+#include "control/controllers/compound_controller.hpp"
 #include "control/plant/point_mass_plant.hpp"
-#include "daemon/controller_factory.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
-#include "daemon/sim_rig.hpp"
+#include "daemon/config/controller_factory.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "daemon/rig/sim_rig.hpp"
 
 namespace ambd {
 namespace {

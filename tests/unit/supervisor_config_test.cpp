@@ -1,14 +1,14 @@
 // The "supervisor" config section: defaults, every key, the theta schedule inline or from a
 // file, and errors that name the file, line and key.
-#include "daemon/supervisor_config.hpp"
+#include "daemon/config/supervisor_config.hpp"
 
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::config {

@@ -7,12 +7,12 @@
 
 #include <gtest/gtest.h>
 
-#include "control/loop_analysis.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_factory.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
-#include "daemon/supervisor_config.hpp"
+#include "control/design/loop_analysis.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_factory.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "daemon/config/supervisor_config.hpp"
 #include "supervisor/theta_schedule.hpp"
 
 namespace ambd {

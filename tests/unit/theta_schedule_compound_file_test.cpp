@@ -8,12 +8,12 @@
 
 #include <gtest/gtest.h>
 
-#include "control/harmonic_stability.hpp"
-#include "daemon/harmonic_analysis.hpp"
-#include "daemon/json_reader.hpp"
-#include "daemon/plant_params.hpp"
-#include "daemon/scenario.hpp"
-#include "daemon/supervisor_config.hpp"
+#include "control/design/harmonic_stability.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "daemon/config/supervisor_config.hpp"
 
 namespace ambd {
 namespace {

@@ -1,4 +1,4 @@
-#include "control/transfer_function.hpp"
+#include "control/dsp/transfer_function.hpp"
 
 #include <cmath>
 #include <complex>
@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "control/polynomial.hpp"
+#include "control/dsp/polynomial.hpp"
 #include "discrete_simulation.hpp"
 
 namespace ambd::control {

@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "allocation_counter.hpp"
-#include "daemon/records.hpp"
-#include "daemon/trip_capture.hpp"
+#include "daemon/records/records.hpp"
+#include "daemon/records/trip_capture.hpp"
 
 namespace {
 

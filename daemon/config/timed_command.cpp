@@ -1,0 +1,121 @@
+#include "daemon/config/timed_command.hpp"
+
+#include <string>
+
+namespace ambd::config {
+namespace {
+
+std::size_t axis_index(ObjectReader& r, const plant::Plant& plant) {
+  const std::string name = r.string("axis");
+  const auto names = plant.axis_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return i;
+  }
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+  r.fail("axis", "must be one of this plant's axes " + list + ", got \"" + name + "\"");
+}
+
+}  // namespace
+
+TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s,
+                          const control::CompensationControl* compensation, bool supervised) {
+  TimedCommand c;
+  c.t_s = r.number("t_s", config::Range{0.0, duration_s});
+  c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine",
+                                "enable_compensation", "disable_compensation", "calibrate_runout",
+                                "set_notch_theta", "set_speed", "reset", "identify_stiffness"});
+  const bool operator_only = c.name == "set_speed" || c.name == "reset";
+  const bool unsupervised_only = c.name == "reference" || c.name == "reference_sine" ||
+                                 c.name == "set_notch_theta" || c.name == "identify_stiffness";
+  if (operator_only && !supervised) {
+    r.fail("command", "\"" + c.name + "\" is an operator command: needs \"supervisor\"");
+  }
+  if (unsupervised_only && supervised) {
+    r.fail("command", "\"" + c.name +
+                          "\" is not available with a supervisor (it owns the reference, the "
+                          "controller's modes and theta: give it a schedule file instead)");
+  }
+  if (c.name == "set_speed") {
+    c.kind = CommandKind::kSetSpeed;
+    c.speed_hz = r.number("speed_hz", config::Range{0.0, 5000.0});
+  } else if (c.name == "reset") {
+    c.kind = CommandKind::kReset;
+  } else if (supervised && (c.name == "levitate" || c.name == "land")) {
+    // The supervisor's config has the ramps.
+    c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;
+  } else if (c.name == "identify_stiffness") {
+    const auto* identification =
+        dynamic_cast<const control::StiffnessIdentificationControl*>(compensation);
+    if (identification == nullptr) {
+      r.fail("command", "needs a controller with stiffness identification (kind \"compound\")");
+    }
+    c.kind = CommandKind::kIdentifyStiffness;
+    control::StiffnessIdentificationRequest& q = c.identification;
+    if (r.has("frequencies_hz")) {
+      auto f = r.array("frequencies_hz");
+      if (f.size() < 2 || f.size() > control::kMaxTestFrequencies) {
+        f.fail_here("needs 2 to 4 test frequencies");
+      }
+      q.signal.frequency_count = f.size();
+      for (std::size_t i = 0; i < f.size(); ++i)
+        q.signal.frequencies_hz[i] = f.number(i, kPositive);
+    }
+    q.signal.amplitude_A = r.number("amplitude_A", q.signal.amplitude_A, kPositive);
+    q.signal.settle_s = r.number("settle_s", q.signal.settle_s, kNonNegative);
+    q.signal.window_s = r.number("window_s", q.signal.window_s, kPositive);
+    q.signal.taper_s = r.number("taper_s", q.signal.taper_s, kNonNegative);
+    q.signal.max_phase_residual_rad =
+        r.number("max_phase_residual_deg",
+                 q.signal.max_phase_residual_rad * 180.0 / std::numbers::pi, kPositive) *
+        std::numbers::pi / 180.0;
+    q.adopt = r.boolean("adopt", q.adopt);
+    q.max_deviation = r.number("max_deviation", q.max_deviation, kNonNegative);
+    if (const std::string_view why = identification->stiffness_identification_problem(q);
+        !why.empty()) {
+      r.fail("command", "identify_stiffness: " + std::string(why));
+    }
+  } else if (c.name == "enable_compensation" || c.name == "disable_compensation" ||
+             c.name == "calibrate_runout" || c.name == "set_notch_theta") {
+    if (compensation == nullptr) {
+      r.fail("command", "needs a controller with harmonic compensation (kind \"compound\")");
+    }
+    if (c.name == "enable_compensation") {
+      c.kind = CommandKind::kEnableCompensation;
+    } else if (c.name == "disable_compensation") {
+      c.kind = CommandKind::kDisableCompensation;
+    } else if (c.name == "calibrate_runout") {
+      c.kind = CommandKind::kCalibrateRunout;
+      c.duration_s = r.number("duration_s", config::Range{1e-3, 600.0});
+    } else {
+      c.kind = CommandKind::kSetNotchTheta;
+      constexpr config::Range kTurn{-360.0, 360.0};
+      if (r.has("theta_deg")) c.theta_rad = r.number("theta_deg", kTurn) * std::numbers::pi / 180.0;
+      if (r.has("conical_theta_deg")) {
+        if (!compensation->has_conical_notch()) {
+          r.fail("conical_theta_deg", "needs a controller with a modal notch (two bearing planes)");
+        }
+        c.conical_theta_rad = r.number("conical_theta_deg", kTurn) * std::numbers::pi / 180.0;
+      }
+      if (!c.theta_rad && !c.conical_theta_rad) {
+        r.fail("command", "set_notch_theta needs theta_deg, conical_theta_deg or both");
+      }
+    }
+  } else if (c.name == "levitate" || c.name == "land") {
+    c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;
+    c.ramp_s = r.number("ramp_s", 0.2, config::Range{0.0, 60.0});
+  } else if (c.name == "reference") {
+    c.kind = CommandKind::kReference;
+    c.axis = axis_index(r, plant);
+    c.value_m = r.number("value_m", config::Range{-1e-2, 1e-2});
+  } else {
+    c.kind = CommandKind::kReferenceSine;
+    c.axis = axis_index(r, plant);
+    c.amplitude_m = r.number("amplitude_m", config::Range{0.0, 1e-2});
+    c.frequency_hz = r.number("frequency_hz", config::Range{0.0, 5000.0});
+  }
+  r.finish();
+  return c;
+}
+
+}  // namespace ambd::config

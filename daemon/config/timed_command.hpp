@@ -1,0 +1,58 @@
+#pragma once
+// The timed command vocabulary shared by scenarios ("commands", docs/scenario.md) and operator
+// scripts (`ambd run --script`, docs/daemon.md): one reader, so both take the same keys.
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "control/controllers/compensation_control.hpp"
+#include "control/controllers/stiffness_identification_control.hpp"
+#include "control/plant/plant.hpp"
+#include "daemon/config/json_reader.hpp"
+
+namespace ambd::config {
+
+/// What a timed command does.
+enum class CommandKind {
+  kLevitate,       ///< coils on; the reference ramps from the present position to the centre
+  kLand,           ///< the reference ramps back to where levitation started, then coils off
+  kReference,      ///< step the position reference of one axis
+  kReferenceSine,  ///< a sinusoidal position reference on one axis (added to the static one)
+  // To a controller with harmonic compensation (control::CompensationControl):
+  kEnableCompensation,   ///< switch the configured compensation parts on
+  kDisableCompensation,  ///< drop to PID only (bumpless)
+  kCalibrateRunout,      ///< slow-roll runout calibration for duration_s, then use the table
+  kSetNotchTheta,        ///< new notch phase theta_rad on every bearing plane
+  /// Test currents under the PID, then k_x and k_i per axis (control::StiffnessIdentification-
+  /// Control); the controller adopts them for its stiffness compensation.
+  kIdentifyStiffness,
+  // Operator commands to the supervisor (supervised scenarios only; levitate, land and
+  // enable/disable_compensation are operator commands there too).
+  kSetSpeed,  ///< the motor's speed target speed_hz
+  kReset,     ///< faulted -> idle
+};
+
+struct TimedCommand {
+  double t_s = 0.0;
+  CommandKind kind = CommandKind::kLevitate;
+  std::string name;          ///< as written in the scenario, for events
+  double ramp_s = 0.0;       ///< levitate, land
+  std::size_t axis = 0;      ///< reference, reference_sine
+  double value_m = 0.0;      ///< reference
+  double amplitude_m = 0.0;  ///< reference_sine
+  double frequency_hz = 0.0;
+  double duration_s = 0.0;                  ///< calibrate_runout
+  std::optional<double> theta_rad;          ///< set_notch_theta (and/or conical_theta_rad)
+  std::optional<double> conical_theta_rad;  ///< set_notch_theta, a modal notch's conical phase
+  double speed_hz = 0.0;                    ///< set_speed
+  control::StiffnessIdentificationRequest identification;  ///< identify_stiffness
+};
+
+/// One entry of a "commands" list (docs/scenario.md): t_s within [0, duration_s], the command
+/// and its keys, checked against the plant (axis names) and the controller (compensation
+/// commands need one). supervised: the operator-command form (set_speed, reset; no reference,
+/// set_notch_theta or identify_stiffness). Throws config::ConfigError naming the key.
+TimedCommand read_command(config::ObjectReader r, const plant::Plant& plant, double duration_s,
+                          const control::CompensationControl* compensation, bool supervised);
+
+}  // namespace ambd::config

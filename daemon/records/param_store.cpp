@@ -1,0 +1,55 @@
+#include "daemon/records/param_store.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "daemon/records/atomic_file.hpp"
+#include "daemon/config/json_reader.hpp"
+
+namespace ambd::daemon {
+namespace {
+
+constexpr const char* kFormat = "ambd-params-1";
+
+}  // namespace
+
+ParamStore::ParamStore(std::filesystem::path file) : file_(std::move(file)) {
+  std::string text;
+  try {
+    if (!read_whole_file(file_, text)) return;
+  } catch (const std::system_error& e) {
+    throw config::ConfigError(file_.string() + ": cannot read the parameters: " + e.what());
+  }
+  try {
+    const config::JsonSource src = config::parse_json(text, file_.string());
+    config::ObjectReader r(src, src.root, "");
+    if (r.string("format") != kFormat) r.fail("format", std::string("must be \"") + kFormat + "\"");
+    const nlohmann::json& params = r.raw("params");
+    if (!params.is_object()) r.fail("params", "must be an object");
+    r.finish();
+    params_ = params;
+    loaded_ = true;
+  } catch (const config::ConfigError& e) {
+    throw config::ConfigError(std::string(e.what()) +
+                              " (the persisted parameters are corrupt; refusing to start rather "
+                              "than drop them: restore the file, or move it aside)");
+  }
+}
+
+nlohmann::json ParamStore::params() const {
+  const std::lock_guard lock(mutex_);
+  return params_;
+}
+
+nlohmann::json ParamStore::persist(const nlohmann::json& change) {
+  if (!change.is_object()) throw std::invalid_argument("parameter change must be a JSON object");
+  const std::lock_guard lock(mutex_);
+  nlohmann::json next = params_;
+  next.merge_patch(change);
+  const nlohmann::json file = {{"format", kFormat}, {"params", next}};
+  write_file_atomically(file_, file.dump(2) + "\n");
+  params_ = std::move(next);
+  return params_;
+}
+
+}  // namespace ambd::daemon

@@ -1,0 +1,115 @@
+#include "daemon/rig/sim_rig.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "control/plant/unbalance_step.hpp"
+
+namespace ambd::daemon {
+namespace {
+
+void spin_for(double seconds) noexcept {
+  timespec start{};
+  clock_gettime(CLOCK_MONOTONIC, &start);
+  for (;;) {
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const double elapsed = static_cast<double>(now.tv_sec - start.tv_sec) +
+                           static_cast<double>(now.tv_nsec - start.tv_nsec) * 1e-9;
+    if (elapsed >= seconds) return;
+  }
+}
+
+}  // namespace
+
+SimRig::SimRig(std::unique_ptr<plant::Plant> plant, double period_s, const SimRigConfig& config)
+    : plant_(std::move(plant)), period_s_(period_s), config_(config) {
+  if (!plant_) throw std::invalid_argument("SimRig: no plant");
+  coil_switch_ = dynamic_cast<plant::CoilSwitch*>(plant_.get());
+  if (!(period_s_ > 0.0) || !std::isfinite(period_s_)) {
+    throw std::invalid_argument("SimRig: the period must be positive");
+  }
+  if (config.delay_samples < 0 || config.delay_samples > 16) {
+    throw std::invalid_argument("SimRig: delay_samples must be in [0, 16]");
+  }
+  if (!(std::isfinite(config.motor_accel_hz_per_s) && config.motor_accel_hz_per_s >= 0.0)) {
+    throw std::invalid_argument("SimRig: motor_accel_hz_per_s must be >= 0");
+  }
+  delay_line_.assign(static_cast<std::size_t>(config.delay_samples), control::AxisArray{});
+}
+
+RigStatus SimRig::read(RigSample& sample) noexcept {
+  ++health_.reads;
+  if (!plant_->finite()) {
+    health_.ok = false;
+    ++health_.errors;
+    return RigStatus::kDeactivate;
+  }
+  if (injector_ != nullptr) injector_->begin_period(plant_->time_s());
+  sample.measurement = plant_->sample();
+  if (injector_ != nullptr) {
+    injector_->corrupt(sample.measurement);
+    if (config_.spin_for_loop_faults) {
+      double spin_s = injector_->loop_extra_s();
+      for (std::size_t i = 0; i < injector_->size(); ++i) {
+        const FaultSpec& f = injector_->spec(i);
+        if (f.kind == FaultKind::kStall && injector_->started(i)) spin_s += f.duration_s;
+      }
+      if (spin_s > 0.0) spin_for(spin_s);
+    }
+  }
+  sample.seq = ++seq_;
+  sample.flagged_stale = false;
+  return RigStatus::kOk;
+}
+
+RigStatus SimRig::write(const RigCommand& command) noexcept {
+  ++health_.writes;
+  if (imposed_speed_hz_) {
+    motor_speed_hz_ = *imposed_speed_hz_;
+  } else {
+    const double target =
+        std::isfinite(command.speed_setpoint_hz) ? command.speed_setpoint_hz : 0.0;
+    const double step = config_.motor_accel_hz_per_s * period_s_;
+    motor_speed_hz_ = config_.motor_accel_hz_per_s <= 0.0
+                          ? target
+                          : std::clamp(target, motor_speed_hz_ - step, motor_speed_hz_ + step);
+  }
+  plant_->set_speed_hz(motor_speed_hz_);
+  // Coils off: the amplifiers are disabled, no current whatever the references say.
+  std::array<bool, control::kMaxAxes> energised{};
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    energised[a] = command.coils_on && command.axis_coils_on[a];
+  }
+  control::AxisArray now{};
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    if (energised[a]) now[a] = command.current_ref_A[a];
+  }
+  if (!delay_line_.empty()) {
+    std::swap(now, delay_line_[next_]);
+    next_ = (next_ + 1) % delay_line_.size();
+    // Disabling the amplifiers is not delayed.
+    for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+      if (!energised[a]) now[a] = 0.0;
+    }
+  }
+  // A coil-biased bearing loses its bias (and negative stiffness) with its amplifiers.
+  if (coil_switch_ != nullptr) coil_switch_->set_coils_energised(energised);
+  if (injector_ != nullptr) {
+    injector_->corrupt_command(now);
+    const FaultInjector::UnbalanceAdded u = injector_->unbalance();
+    if (u.changed) {
+      if (auto* p = dynamic_cast<plant::UnbalanceStep*>(plant_.get()); p != nullptr) {
+        (void)p->set_added_unbalance(u.eccentricity_m, u.phase_rad);
+      }
+    }
+  }
+  applied_A_ = now;
+  plant_->step(period_s_, now);
+  return RigStatus::kOk;
+}
+
+}  // namespace ambd::daemon

@@ -1,0 +1,76 @@
+#pragma once
+// The sim rig: the built-in plant behind the Rig interface, stepped once per control period
+// (with its own sub-steps). read() samples the sensors; write() holds the command over the
+// next period and advances the plant by it. With delay_samples = 0 the command computed from
+// sample k acts between samples k and k+1 (a rig that samples at the period start); each
+// further sample of delay holds it back one period more (the scenario's
+// computation_delay_samples).
+//
+// Coils: an axis is energised iff the command's coils_on and its axis_coils_on; a plant that
+// is a plant::CoilSwitch (models A and C) then also loses that axis's bias, so a de-energised
+// axis has no magnetic force at all.
+//
+// The motor: the speed follows the command's setpoint with an acceleration limit (or, for a
+// scenario's speed profile, an imposed speed). Faults: an optional FaultInjector corrupts the
+// samples on the way in and the amplifier on the way out, and steps the plant's unbalance.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "control/plant/coil_switch.hpp"
+#include "control/plant/plant.hpp"
+#include "daemon/rig/fault_injector.hpp"
+#include "daemon/rig/rig.hpp"
+
+namespace ambd::daemon {
+
+struct SimRigConfig {
+  int delay_samples = 0;            ///< computation delay [periods], 0..16
+  double motor_accel_hz_per_s = 0;  ///< |d speed / dt| of the sim motor; 0: follows at once
+  /// Loop faults as real time: read() busy-waits the overrun's extra_s each period and a
+  /// stall's duration_s once (ambd run; the loop's clock then sees real overruns). Off: the
+  /// caller plays them on a simulated clock (ambd simulate).
+  bool spin_for_loop_faults = false;
+};
+
+class SimRig final : public Rig {
+ public:
+  /// Throws std::invalid_argument for a bad period or config.
+  SimRig(std::unique_ptr<plant::Plant> plant, double period_s, const SimRigConfig& config = {});
+
+  [[nodiscard]] std::size_t axes() const noexcept override { return plant_->axes(); }
+  RigStatus read(RigSample& sample) noexcept override;
+  RigStatus write(const RigCommand& command) noexcept override;
+  [[nodiscard]] RigHealth health() const noexcept override { return health_; }
+  [[nodiscard]] const char* backend() const noexcept override { return "sim"; }
+
+  /// Faults applied from the next period on (borrowed; null: none). Their clock is the plant's
+  /// simulated time: read() calls injector->begin_period(plant time). An unbalance fault needs
+  /// a plant that is a plant::UnbalanceStep (else it is ignored; the loaders refuse it).
+  void set_fault_injector(FaultInjector* injector) noexcept { injector_ = injector; }
+  /// Real-time safe: impose the rotor speed (a scenario's speed profile); nullopt: the motor
+  /// follows the command's setpoint again.
+  void impose_speed_hz(std::optional<double> speed_hz) noexcept { imposed_speed_hz_ = speed_hz; }
+
+  [[nodiscard]] const plant::Plant& plant() const noexcept { return *plant_; }
+  [[nodiscard]] plant::Plant& plant() noexcept { return *plant_; }
+  [[nodiscard]] double motor_speed_hz() const noexcept { return motor_speed_hz_; }
+  /// The current references the coils got in the last write (after delay and faults).
+  [[nodiscard]] const control::AxisArray& applied_A() const noexcept { return applied_A_; }
+
+ private:
+  std::unique_ptr<plant::Plant> plant_;
+  double period_s_;
+  SimRigConfig config_;
+  FaultInjector* injector_ = nullptr;
+  plant::CoilSwitch* coil_switch_ = nullptr;  // the plant, if its coils carry the bias
+  std::optional<double> imposed_speed_hz_;
+  double motor_speed_hz_ = 0.0;
+  std::vector<control::AxisArray> delay_line_;  // slot next_ holds the command due now
+  std::size_t next_ = 0;
+  control::AxisArray applied_A_{};
+  std::uint64_t seq_ = 0;
+  RigHealth health_{};
+};
+
+}  // namespace ambd::daemon

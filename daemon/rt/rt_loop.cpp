@@ -1,0 +1,444 @@
+#include "daemon/rt/rt_loop.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "daemon/rt/realtime_policy.hpp"
+
+namespace ambd::daemon {
+namespace {
+
+using supervisor::ControllerMode;
+
+constexpr long kNsPerS = 1'000'000'000L;
+// The status snapshot is rebuilt every this many seconds of loop time.
+constexpr double kStatusEvery_s = 0.01;
+
+double seconds_of(const timespec& t) noexcept {
+  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+timespec now_monotonic() noexcept {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t;
+}
+
+void add_ns(timespec& t, long ns) noexcept {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= kNsPerS) {
+    t.tv_nsec -= kNsPerS;
+    ++t.tv_sec;
+  }
+}
+
+bool finite_all(const control::AxisArray& v, std::size_t n) noexcept {
+  for (std::size_t a = 0; a < n; ++a) {
+    if (!std::isfinite(v[a])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor& supervisor,
+               const LoopConfig& config, LoopChannels channels)
+    : rig_(rig),
+      controller_(controller),
+      compensation_(dynamic_cast<control::CompensationControl*>(&controller)),
+      supervisor_(supervisor),
+      config_(config),
+      channels_(channels),
+      period_s_(1.0 / config.rate_hz),
+      axes_(rig.axes()) {
+  if (!(config.rate_hz > 0.0) || !std::isfinite(config.rate_hz)) {
+    throw std::invalid_argument("rt loop: rate_hz must be positive");
+  }
+  if (!(config.limiter.current_limit_A > 0.0) || !(config.limiter.slew_A_per_s > 0.0)) {
+    throw std::invalid_argument("rt loop: the current and slew limits must be positive");
+  }
+  if (controller.axes() != axes_ || supervisor.config().axes != axes_ ||
+      axes_ > control::kMaxAxes) {
+    throw std::invalid_argument("rt loop: the rig, controller and supervisor axes disagree");
+  }
+  // A modal notch's conical phase must follow the speed as its translational one does.
+  const supervisor::ThetaSchedule& schedule = supervisor.schedule();
+  const bool modal = compensation_ != nullptr && compensation_->has_conical_notch();
+  if (schedule.has_conical() && !modal) {
+    throw std::invalid_argument(
+        "rt loop: the theta schedule has conical phases but the controller has no modal notch");
+  }
+  if (modal && !schedule.empty() && !schedule.has_conical()) {
+    throw std::invalid_argument(
+        "rt loop: the controller's modal notch needs a theta schedule with conical phases "
+        "(conical_theta_deg)");
+  }
+}
+
+bool RtLoop::sample_is_bad(const RigSample& s) noexcept {
+  // Each axis on its own: one frozen or failed probe among live ones is the usual failure,
+  // and the supervisor can still land on the others.
+  axis_bad_ = {};
+  for (std::size_t a = 0; a < axes_; ++a) {
+    const double x = s.measurement.displacement_m[a];
+    const bool same = have_seq_ && x == last_displacement_m_[a];
+    repeats_[a] = same ? repeats_[a] + 1 : 0;
+    const bool stuck =
+        config_.sanity.stuck_samples > 0 && repeats_[a] >= config_.sanity.stuck_samples;
+    axis_bad_[a] = stuck || !std::isfinite(x) || std::abs(x) > config_.sanity.max_displacement_m ||
+                   !std::isfinite(s.measurement.current_A[a]);
+  }
+  last_displacement_m_ = s.measurement.displacement_m;
+  if (s.flagged_stale) return true;
+  return have_seq_ && s.seq == last_seq_;  // repeated: the rig did not refresh
+}
+
+void RtLoop::run_controller(const control::Measurement& m) noexcept {
+  const supervisor::Decision& d = decision_;
+  if (d.reset_controller) controller_.reset();
+  if (compensation_ != nullptr) {
+    // The supervisor owns the mode; the compound controller follows it.
+    if (d.restart_compensation) (void)compensation_->enable_compensation();
+    if (d.mode != ControllerMode::kCompensating &&
+        previous_mode_ == ControllerMode::kCompensating) {
+      compensation_->disable_compensation();
+    }
+    if (d.mode == ControllerMode::kCompensating && d.theta_scheduled) {
+      (void)compensation_->set_notch_theta(d.theta_rad);
+    }
+    if (d.mode == ControllerMode::kCompensating && d.conical_theta_scheduled) {
+      (void)compensation_->set_conical_notch_theta(d.conical_theta_rad);
+    }
+    // The harmonic output fades out beside the PID after compensation ends.
+    if (d.mode == ControllerMode::kPid) compensation_->fade_compensation(d.compensation_weight);
+  }
+  previous_mode_ = d.mode;
+  switch (d.mode) {
+    case ControllerMode::kOff:
+      raw_ref_A_ = {};
+      return;
+    case ControllerMode::kPid:
+    case ControllerMode::kCompensating:
+      controller_.step(m, d.position_ref_m, raw_ref_A_);
+      return;
+  }
+}
+
+void RtLoop::limit(std::array<bool, control::kMaxAxes>& saturated) noexcept {
+  const double limit_A = config_.limiter.current_limit_A;
+  const double step_A = config_.limiter.slew_A_per_s * period_s_;
+  control::AxisArray out{};
+  saturated = {};
+  if (decision_.coils_on) {
+    for (std::size_t a = 0; a < axes_; ++a) {
+      double i = raw_ref_A_[a];
+      if (!std::isfinite(i)) i = 0.0;  // counted by the caller
+      if (i > limit_A || i < -limit_A) {
+        saturated[a] = true;
+        i = std::clamp(i, -limit_A, limit_A);
+      }
+      const double previous =
+          command_.coils_on && command_.axis_coils_on[a] ? command_.current_ref_A[a] : 0.0;
+      out[a] = std::clamp(i, previous - step_A, previous + step_A);
+    }
+  }
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    command_.axis_coils_on[a] = !decision_.failed_axes[a];
+    if (decision_.failed_axes[a]) out[a] = 0.0;  // no slew: the amplifier is disabled
+  }
+  command_.current_ref_A = out;
+  command_.coils_on = decision_.coils_on;
+  command_.speed_setpoint_hz =
+      std::isfinite(decision_.speed_setpoint_hz) ? decision_.speed_setpoint_hz : 0.0;
+}
+
+void RtLoop::notice(LoopNotice what, double now_s, double value) noexcept {
+  LoopEvent e;
+  e.kind = LoopEvent::Kind::kNotice;
+  e.notice = what;
+  e.t_s = now_s;
+  e.value = value;
+  (void)channels_.events.try_push(e);
+}
+
+void RtLoop::reply(const supervisor::OperatorCommand& command, supervisor::Reason why,
+                   double now_s) noexcept {
+  LoopEvent e;
+  e.kind = LoopEvent::Kind::kReply;
+  e.reply = {.id = command.id,
+             .type = command.type,
+             .accepted = why == supervisor::Reason::kNone,
+             .reason = why};
+  e.t_s = now_s;
+  (void)channels_.events.try_push(e);
+}
+
+void RtLoop::push_runout_event(LoopEvent::Kind kind, double now_s, double value) noexcept {
+  LoopEvent e;
+  e.kind = kind;
+  e.t_s = now_s;
+  e.value = value;
+  e.speed_hz = sample_.measurement.speed_hz;
+  (void)channels_.events.try_push(e);
+}
+
+void RtLoop::start_runout_calibration(const supervisor::OperatorCommand& command,
+                                      double now_s) noexcept {
+  using supervisor::Reason;
+  const double speed_hz = sample_.measurement.speed_hz;
+  Reason why = Reason::kNone;
+  if (compensation_ == nullptr || compensation_->runout_table().order_count() == 0) {
+    why = Reason::kNoRunoutCalibration;
+  } else if (runout_end_s_ >= 0.0) {
+    why = Reason::kCalibrating;
+  } else if (decision_.state != supervisor::State::kLevitated) {
+    why = Reason::kWrongState;
+  } else if (!std::isfinite(speed_hz) || speed_hz < 0.0) {
+    why = Reason::kSpeedInvalid;
+  } else if (speed_hz <= 0.0 || speed_hz > config_.runout.max_speed_hz) {
+    why = Reason::kSpeedOutOfRange;
+  } else if (!std::isfinite(command.duration_s) || command.duration_s * speed_hz < 3.0) {
+    // The table is the last revolution's average, taken once it differs little from the one
+    // before: that needs two whole revolutions after the first.
+    why = Reason::kInvalidDuration;
+  } else if (!compensation_->start_runout_calibration()) {
+    why = Reason::kNoRunoutCalibration;  // e.g. a stiffness identification is running
+  }
+  if (why == Reason::kNone) runout_end_s_ = now_s + command.duration_s;
+  reply(command, why, now_s);
+}
+
+void RtLoop::finish_due_runout_calibration(double now_s) noexcept {
+  if (runout_end_s_ < 0.0 || now_s + 0.5 * period_s_ < runout_end_s_) return;
+  runout_end_s_ = -1.0;
+  const bool settled = compensation_->finish_runout_calibration();
+  if (settled && channels_.runout != nullptr) {
+    channels_.runout->write(compensation_->runout_table());
+  }
+  push_runout_event(
+      settled ? LoopEvent::Kind::kRunoutCalibrated : LoopEvent::Kind::kRunoutCalibrationUnsettled,
+      now_s, compensation_->runout_calibration_change());
+}
+
+void RtLoop::abort_runout_calibration_off_levitated(double now_s) noexcept {
+  if (runout_end_s_ < 0.0 || decision_.state == supervisor::State::kLevitated) return;
+  runout_end_s_ = -1.0;
+  compensation_->abort_runout_calibration();
+  push_runout_event(LoopEvent::Kind::kRunoutCalibrationAborted, now_s,
+                    static_cast<double>(decision_.state));
+}
+
+void RtLoop::push_events(double now_s) noexcept {
+  for (const supervisor::Event& ev : decision_.events) {
+    LoopEvent e;
+    e.kind = LoopEvent::Kind::kSupervisor;
+    e.event = ev;
+    e.t_s = now_s;
+    (void)channels_.events.try_push(e);
+  }
+  if (decision_.reply) {
+    LoopEvent e;
+    e.kind = LoopEvent::Kind::kReply;
+    e.reply = *decision_.reply;
+    e.t_s = now_s;
+    (void)channels_.events.try_push(e);
+  }
+}
+
+void RtLoop::period(double now_s) noexcept {
+  // 1. The rig's sample, and whether it can be trusted.
+  const RigStatus read_status = rig_.read(sample_);
+  const bool stale = sample_is_bad(sample_) || read_status != RigStatus::kOk;
+  bool bad = stale;
+  for (std::size_t a = 0; a < axes_; ++a) bad = bad || axis_bad_[a];
+  if (read_status != RigStatus::kOk) {
+    ++status_.rig_errors;
+    notice(LoopNotice::kRigReadFailed, now_s, static_cast<double>(read_status));
+  }
+  if (bad) ++status_.bad_samples;
+  have_seq_ = true;
+  last_seq_ = sample_.seq;
+
+  // 2. The supervisor, with at most one operator command.
+  supervisor::SupervisorInputs in;
+  in.measurement = sample_.measurement;
+  in.speed_valid =
+      std::isfinite(sample_.measurement.speed_hz) && sample_.measurement.speed_hz >= 0.0;
+  in.sample_stale = stale;
+  in.displacement_bad = axis_bad_;
+  in.harmonic_diverged = compensation_ != nullptr && compensation_->compensation_status().diverged;
+  in.current_saturated = saturated_;
+  in.overrun_streak = overrun_streak_;
+  finish_due_runout_calibration(now_s);
+  supervisor::OperatorCommand command;
+  if (channels_.commands.try_pop(command)) {
+    using supervisor::CommandType;
+    ++status_.commands_taken;
+    const bool calibrating = runout_end_s_ >= 0.0;
+    if (command.type == CommandType::kLevitate &&
+        !levitation_permitted(rig_.backend(), status_.realtime, config_.allow_non_realtime)) {
+      reply(command, supervisor::Reason::kNotRealtime, now_s);
+    } else if (command.type == CommandType::kCalibrateRunout) {
+      start_runout_calibration(command, now_s);
+    } else if (calibrating && (command.type == CommandType::kSetSpeed ||
+                               command.type == CommandType::kEnableCompensation)) {
+      reply(command, supervisor::Reason::kCalibrating, now_s);  // it needs a steady slow roll
+    } else {
+      in.command = command;
+    }
+  }
+  decision_ = supervisor_.update(now_s, in);
+  abort_runout_calibration_off_levitated(now_s);
+
+  // 3. The controller as the decision says, then the limiter. A bad sample is not fed to the
+  // controller: the previous command is held (slew-limited) until the supervisor decides.
+  // The axes the supervisor has given up (their coils off) do not count: the controller sees
+  // them at their reference, so a coupled controller's other outputs stay finite.
+  bool usable = !stale;
+  control::Measurement fed = sample_.measurement;
+  for (std::size_t a = 0; a < axes_; ++a) {
+    if (decision_.failed_axes[a]) {
+      fed.displacement_m[a] = decision_.position_ref_m[a];
+      fed.current_A[a] = 0.0;
+    } else {
+      usable = usable && !axis_bad_[a];
+    }
+  }
+  if (usable || decision_.mode == ControllerMode::kOff) run_controller(fed);
+  for (std::size_t a = 0; a < axes_; ++a) {
+    if (decision_.failed_axes[a]) raw_ref_A_[a] = 0.0;
+  }
+  if (!finite_all(raw_ref_A_, axes_)) {
+    ++status_.non_finite_commands;
+    notice(LoopNotice::kNonFiniteCommand, now_s, 0.0);
+  }
+  limit(saturated_);
+
+  // 4. Out to the rig, then to the observers.
+  const RigStatus write_status = rig_.write(command_);
+  if (write_status != RigStatus::kOk) {
+    ++status_.rig_errors;
+    notice(LoopNotice::kRigWriteFailed, now_s, static_cast<double>(write_status));
+  }
+  push_events(now_s);
+  TelemetryRecord rec;
+  rec.t_s = now_s;
+  rec.seq = sample_.seq;
+  rec.measurement = sample_.measurement;
+  rec.current_ref_A = command_.current_ref_A;
+  rec.state = decision_.state;
+  rec.mode = decision_.mode;
+  (void)channels_.telemetry.try_push(rec);
+
+  ++periods_;
+  status_.t_s = now_s;
+  const auto every =
+      static_cast<std::uint64_t>(std::max(1.0, std::round(kStatusEvery_s / period_s_)));
+  if (periods_ % every == 0) publish_status();
+}
+
+void RtLoop::publish_status() noexcept {
+  LoopStatus& s = status_;
+  s.periods = periods_;
+  s.state = decision_.state;
+  s.mode = decision_.mode;
+  s.coils_on = command_.coils_on;
+  s.zone = decision_.zone;
+  s.displacement_fraction = decision_.displacement_fraction;
+  s.alarms = decision_.alarms;
+  s.latched_trip = decision_.latched_trip;
+  s.displacement_m = sample_.measurement.displacement_m;
+  s.current_ref_A = command_.current_ref_A;
+  s.speed_hz = sample_.measurement.speed_hz;
+  s.latency_p50_s = latency_.quantile_s(0.5);
+  s.latency_p99_s = latency_.quantile_s(0.99);
+  s.latency_max_s = latency_.max_s();
+  s.compute_mean_s = compute_.mean_s();
+  s.compute_max_s = compute_.max_s();
+  s.runout_calibrating = runout_end_s_ >= 0.0;
+  s.runout_valid = compensation_ != nullptr && compensation_->runout_table().valid();
+  s.telemetry_dropped = channels_.telemetry.dropped();
+  s.events_dropped = channels_.events.dropped();
+  channels_.status.write(s);
+}
+
+void RtLoop::record_timing(double late_s, double now_s) noexcept {
+  if (late_s > 0.0) {
+    ++status_.overruns;
+    ++overrun_streak_;
+    notice(LoopNotice::kOverrun, now_s, late_s);
+  } else {
+    overrun_streak_ = 0;
+  }
+}
+
+void RtLoop::open_coils() noexcept {
+  command_ = RigCommand{};
+  (void)rig_.write(command_);
+}
+
+void RtLoop::run(const std::atomic<bool>& stop) {
+  const RtSetupResult rt = setup_realtime_thread(config_.rt);
+  status_.realtime = rt.realtime();
+  status_.priority = rt.priority;
+  if (rt.realtime()) {
+    std::fprintf(stderr, "<6>ambd: rt thread: SCHED_FIFO priority %d, memory locked%s\n",
+                 rt.priority, config_.rt.cpu >= 0 ? ", pinned" : "");
+  } else {
+    for (const std::string& p : rt.problems) {
+      std::fprintf(stderr, "<4>ambd: rt set-up refused: %s\n", p.c_str());
+    }
+    std::fprintf(stderr,
+                 "<4>ambd: running WITHOUT real-time guarantees (SCHED_OTHER%s); fine for the "
+                 "sim rig, not for a real one\n",
+                 rt.memory_locked ? ", memory locked" : ", memory not locked");
+    if (!levitation_permitted(rig_.backend(), false, config_.allow_non_realtime)) {
+      std::fprintf(stderr,
+                   "<3>ambd: %s rig without real time: levitate will be refused "
+                   "(rt.allow_non_realtime is false)\n",
+                   rig_.backend());
+    }
+  }
+  status_.running = true;
+  publish_status();
+
+  const long period_ns = std::lround(period_s_ * 1e9);
+  const timespec start = now_monotonic();
+  status_.clock_origin_s = seconds_of(start);
+  publish_status();
+  timespec deadline = start;
+  while (!stop.load(std::memory_order_acquire)) {
+    add_ns(deadline, period_ns);
+    int err;
+    do {
+      err = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
+    } while (err == EINTR);
+    const timespec woke = now_monotonic();
+    const double latency_s = seconds_of(woke) - seconds_of(deadline);
+    latency_.add(latency_s);
+
+    period(seconds_of(deadline) - seconds_of(start));
+
+    const timespec done = now_monotonic();
+    compute_.add(seconds_of(done) - seconds_of(woke));
+    // Overrun: this period's work ended past the next deadline. Skip the missed deadlines
+    // instead of running a burst of late periods.
+    const double late_s = seconds_of(done) - (seconds_of(deadline) + period_s_);
+    record_timing(late_s, seconds_of(done) - seconds_of(start));
+    if (late_s > 0.0) {
+      const auto missed = static_cast<long>(late_s / period_s_);
+      for (long m = 0; m < missed; ++m) add_ns(deadline, period_ns);
+    }
+  }
+  open_coils();
+  status_.running = false;
+  publish_status();
+}
+
+}  // namespace ambd::daemon
