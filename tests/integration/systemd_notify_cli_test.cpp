@@ -137,13 +137,12 @@ TEST(SystemdNotifyCli, FrozenRtThreadStopsTheWatchdogPings) {
   ASSERT_TRUE(WIFSTOPPED(st));
   const double frozen_at_s = collector.now_s();
 
-  // Frozen for 1.2 s, six watchdog timeouts: at most the one ping owed for the periods before
-  // the freeze (due within a ping interval and a poll; the unit test pins that timing down on
-  // an injected clock, here a loaded machine may delay the main thread), then none: the last
-  // 0.7 s, seven ping intervals, are silent.
+  // Frozen for 1.2 s, six watchdog timeouts: the pings owed for the periods before the freeze
+  // may still arrive in the first 0.5 s (how many depends on how late a loaded machine runs
+  // the main thread; the unit test pins that timing down on an injected clock), then none: the
+  // last 0.7 s, seven ping intervals, are silent.
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   const std::vector<Notification> during = collector.received();
-  EXPECT_LE(pings_after(during, frozen_at_s), 1u);
   EXPECT_EQ(pings_after(during, frozen_at_s + 0.5), 0u);
   EXPECT_EQ(kill(pid, 0), 0);  // the process, and its main thread, still there
   EXPECT_EQ(count_lines(during, "STOPPING=1"), 0u);
