@@ -66,6 +66,19 @@ target_compile_definitions(ambd_config PUBLIC AMBD_SOURCE_DIR="${CMAKE_CURRENT_S
 ambd_room(ambd_records DIRS daemon/records PUBLIC ambd_config)
 ambd_room(ambd_sim DIRS daemon/sim PUBLIC ambd_config ambd_records)
 
+# The version stamp (`ambd --version`, every report's "ambd_version"): the git describe of the
+# source tree, regenerated at every build (cmake/build_version.cmake).
+find_package(Git QUIET)
+set(AMBD_BUILD_VERSION_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/build_version.cpp)
+add_custom_target(ambd_build_version
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                          -DOUT=${AMBD_BUILD_VERSION_CPP} -DFALLBACK=${PROJECT_VERSION}
+                          -DGIT=${GIT_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_version.cmake
+                  BYPRODUCTS ${AMBD_BUILD_VERSION_CPP}
+                  COMMENT "Version stamp: git describe of the source tree")
+target_sources(ambd_sim PRIVATE ${AMBD_BUILD_VERSION_CPP})
+add_dependencies(ambd_sim ambd_build_version)
+
 # daemon/: the process (run, systemd); main.cpp is the executable.
 ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim PRIVATE PkgConfig::LIBSYSTEMD)
 

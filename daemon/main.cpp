@@ -9,6 +9,7 @@
 
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/daemon_run.hpp"
+#include "daemon/sim/build_version.hpp"
 #include "daemon/sim/harmonic_analysis.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/sim/loop_design.hpp"
@@ -113,7 +114,7 @@ int check_config(const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app{"ambd: supervisory controller for active magnetic bearing rigs"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ambd 0.1.0");
+  app.set_version_flag("--version", std::string("ambd ") + ambd::sim::build_version());
 
   std::string scenario_path, out_path;
   bool quiet = false;

@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   cmake g++ make pkg-config
+  python3              # tools/*.py (result tables) and the docs tests
   libeigen3-dev        # linear algebra, matrix exponential, FFT (unsupported/Eigen/FFT)
   nlohmann-json3-dev   # config, scenarios, reports
   libcli11-dev         # command-line parsing

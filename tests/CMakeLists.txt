@@ -33,3 +33,10 @@ add_test(NAME no_merge_markers
 # The layout's dependency rule on every #include (docs/architecture.md).
 add_test(NAME include_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/include_rules.sh ${PROJECT_SOURCE_DIR})
+
+# Docs that cannot go stale (label docs): the version stamp is the build's git describe.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME docs_version_stamp
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/version_stamp_test.py
+                 $<TARGET_FILE:ambd> ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+set_tests_properties(docs_version_stamp PROPERTIES LABELS docs)

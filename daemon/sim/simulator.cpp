@@ -10,6 +10,7 @@
 #include "control/dsp/signal_stats.hpp"
 #include "control/dsp/spectrum.hpp"
 #include "control/controllers/stiffness_identification_control.hpp"
+#include "daemon/sim/build_version.hpp"
 #include "daemon/sim/report_windows.hpp"
 #include "daemon/config/runout_table_json.hpp"
 #include "daemon/sim/supervised_run.hpp"
@@ -298,6 +299,7 @@ SimulationResult run_scenario(Scenario& s) {
 nlohmann::json to_json(const SimulationResult& r) {
   using nlohmann::json;
   json j;
+  j["ambd_version"] = build_version();
   j["scenario"] = r.scenario;
   j["ok"] = r.ok;
   if (!r.ok) j["reason"] = r.reason;
