@@ -6,17 +6,20 @@ and writes docs/results/paper_a.md: current and force harmonics (1x/3x/5x) besid
 reductions against PID only, convergence times, robustness and model C. Every number in the
 tables comes from a report of this run; only the paper's own values are written here.
 
-usage: tools/paper_a_table.py [--ambd PATH] [--out docs/results/paper_a.md]
+usage: tools/paper_a_table.py [--ambd PATH] [--out docs/results/paper_a.md] [--check]
+--check regenerates in memory and exits 1 with a diff if the committed file differs.
 Python 3, standard library only.
 """
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
 
-REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+import results_common
+from results_common import REPO
+
+TOOL = "paper_a_table.py"
 ORDERS = ("1", "3", "5")
 GOAL_DB = 40.0       # each force harmonic at least this far below PID only
 SETTLE_DB = 3.0      # "converged": the level stays within this of its final level
@@ -52,30 +55,6 @@ PAPER = {
         },
     },
 }
-
-
-def find_ambd(explicit):
-    candidates = [explicit] if explicit else [
-        os.path.join(REPO, "build", "release", "ambd"), os.path.join(REPO, "build", "ci", "ambd")]
-    for c in candidates:
-        if c and os.path.isfile(c) and os.access(c, os.X_OK):
-            return c
-    sys.exit("paper_a_table.py: no ambd binary (build it, or pass --ambd)")
-
-
-def simulate(ambd, scenario, outdir):
-    out = os.path.join(outdir, os.path.basename(scenario))
-    path = os.path.join(REPO, "config", "scenarios", scenario)
-    proc = subprocess.run([ambd, "simulate", path, "--out", out, "--quiet"],
-                          capture_output=True, text=True, cwd=REPO)
-    if proc.returncode != 0 or not os.path.exists(out):
-        sys.exit("paper_a_table.py: %s failed (%d): %s" % (scenario, proc.returncode,
-                                                          proc.stdout + proc.stderr))
-    with open(out) as f:
-        report = json.load(f)
-    if not report["ok"]:
-        sys.exit("paper_a_table.py: %s diverged: %s" % (scenario, report.get("reason")))
-    return report
 
 
 def levels(report, window, signal):
@@ -243,7 +222,7 @@ def convergence_table(rows, lines):
         ref = levels(report, "pid", signal)
         conv = convergence(report, signal, ref)
         finals = tuple(c[2] for c in conv)
-        lines.append("| `%s` | %s | %s | %s | %s | %s |" % (
+        lines.append("| `%s.json` | %s | %s | %s | %s | %s |" % (
             name, signal, triple(finals), triple(diff(ref, finals)),
             triple(tuple(c[0] for c in conv), 2), triple(tuple(c[1] for c in conv), 2)))
     lines.append("")
@@ -298,7 +277,7 @@ def ramp_table(r, lines):
         worst = tuple(min(x) for x in red)
         at = "/".join("%.0f" % hz[x.index(min(x))] for x in red)
         ok = all(v >= RAMP_GOAL_DB for v in worst)
-        lines.append("| %s%s | `%s` (`%s`) | %d | %.0f-%.0f | %s | %s | %s | %s |" % (
+        lines.append("| %s%s | `%s.json` (`%s.json`) | %d | %.0f-%.0f | %s | %s | %s | %s |" % (
             label, fallback_note(r[name]), name, ref, len(hz), hz[0], hz[-1], triple(worst), at,
             triple(tuple(x[-1] for x in red)), "met" if ok else "not met"))
     lines.append("")
@@ -357,18 +336,16 @@ def gnf_comparison(r, lines):
             held = ("(noise-limited windows)" if name.endswith("noise") else
                     triple(tuple(c[1] for c in convergence(rep_, fsig, levels(rep_, "pid", fsig))),
                            2))
-            lines.append("| %s | %s | %s (`%s`%s) | %s | %s | %s |" % (
+            lines.append("| %s | %s | %s (`%s.json`%s) | %s | %s | %s |" % (
                 title, fsig, method, name, fallback_note(rep_), triple(ci), triple(cf), held))
     lines.append("")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--ambd")
-    ap.add_argument("--out", default=os.path.join(REPO, "docs", "results", "paper_a.md"))
+    results_common.add_arguments(ap, os.path.join(REPO, "docs", "results", "paper_a.md"))
     args = ap.parse_args()
-    ambd = find_ambd(args.ambd)
-    version = subprocess.run([ambd, "--version"], capture_output=True, text=True).stdout.strip()
+    ambd = results_common.find_ambd(args.ambd, TOOL)
 
     names = ["paper_a_pid_200hz", "paper_a_pid_250hz", "paper_a_rc_200hz", "paper_a_rc_250hz",
              "paper_a_compound_200hz", "paper_a_compound_250hz",
@@ -385,7 +362,9 @@ def main():
              "paper_a_pid_ramp", "model_c_compound_ramp", "model_c_pid_ramp",
              "paper_a_compound_ramp_scheduled_rc_boost", "paper_a_compound_rc_boost_200hz"] + ROBUSTNESS_EXTRA
     with tempfile.TemporaryDirectory() as tmp:
-        r = {n: simulate(ambd, n + ".json", tmp) for n in names}
+        r = {n: results_common.simulate(ambd, os.path.join(results_common.SCENARIOS, n + ".json"),
+                                        os.path.join(tmp, n + ".json"), TOOL) for n in names}
+    version = results_common.stamp(r.values(), TOOL)
 
     L = []
     L.append("# Paper A: harmonic vibration suppression, reproduced")
@@ -455,7 +434,7 @@ def main():
             "" if ident[2] else ", not adopted")
         conv = "(noise-limited windows)" if "noise" in name else triple(
             tuple(c[0] for c in convergence(rep, "f_x", ref)), 2)
-        L.append("| `%s` | %+.0f %% / %+.0f %% | %s | %s | %s | %s | %s |" % (
+        L.append("| `%s.json` | %+.0f %% / %+.0f %% | %s | %s | %s | %s | %s |" % (
             name, 100.0 * (kx / 2.8e6 - 1.0), 100.0 * (ki / 416.0 - 1.0), id_txt, triple(ref),
             triple(fin), triple(diff(ref, fin)), conv))
     L.append("")
@@ -471,7 +450,7 @@ def main():
     L.append("## Model C (4-DOF rotor, two bearing planes), 200 Hz")
     L.append("")
     mp = r["model_c_pid_200hz"]
-    for method, mc in (("compound", r["model_c_compound_200hz"]),
+    for method, mc in (("compound (`model_c_compound_200hz.json`)", r["model_c_compound_200hz"]),
                        ("generalized notch (`model_c_gnf_200hz.json`)", r["model_c_gnf_200hz"])):
         L.append("| axis | PID only force (`model_c_pid_200hz.json`) | PID only force (before"
                  " switching on) | %s force, last 0.5 s%s | below PID only [dB] | within %g dB"
@@ -558,11 +537,8 @@ def main():
                     ax, h["order"], h["amplitude_m"] * 1e6, h["phase_deg"],
                     truth.get((ax, h["order"]), "")))
         L.append("")
-    os.makedirs(os.path.dirname(args.out), exist_ok=True)
-    with open(args.out, "w") as f:
-        f.write("\n".join(L))
-    print("wrote", args.out)
+    return results_common.write_or_check(args.out, "\n".join(L), args.check, TOOL)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
