@@ -34,8 +34,17 @@ add_test(NAME no_merge_markers
 add_test(NAME include_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/include_rules.sh ${PROJECT_SOURCE_DIR})
 
-# Docs that cannot go stale (label docs): the version stamp is the build's git describe.
+# Docs that cannot go stale (label docs): the result tables and the README's result rows are
+# regenerated from this build's reports and compared with the committed files (tools/*.py
+# --check); the version stamp is the build's git describe. The ci binary gives the release
+# binary's figures digit for digit (no -ffast-math: -O2 and -O3 do the same IEEE arithmetic).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(generator paper_a_table paper_b_table readme_results)
+  add_test(NAME docs_${generator}
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/${generator}.py --check
+                   --ambd $<TARGET_FILE:ambd>)
+  set_tests_properties(docs_${generator} PROPERTIES LABELS docs TIMEOUT 600)
+endforeach()
 add_test(NAME docs_version_stamp
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/version_stamp_test.py
                  $<TARGET_FILE:ambd> ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
