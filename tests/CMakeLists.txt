@@ -35,11 +35,12 @@ add_test(NAME include_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/include_rules.sh ${PROJECT_SOURCE_DIR})
 
 # Docs that cannot go stale (label docs): the result tables and the README's result rows are
-# regenerated from this build's reports and compared with the committed files (tools/*.py
-# --check); the version stamp is the build's git describe. The ci binary gives the release
+# regenerated from this build's reports and compared with the committed files, and the demo
+# is run and its log compared with the README's by shape (tools/*.py --check); the version
+# stamp is the build's git describe. The ci binary gives the release
 # binary's figures digit for digit (no -ffast-math: -O2 and -O3 do the same IEEE arithmetic).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(generator paper_a_table paper_b_table readme_results)
+foreach(generator paper_a_table paper_b_table readme_results readme_demo_log)
   add_test(NAME docs_${generator}
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/${generator}.py --check
                    --ambd $<TARGET_FILE:ambd>)

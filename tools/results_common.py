@@ -116,10 +116,15 @@ def write_or_check(path, text, check, tool):
     return 1
 
 
-def replace_between(text, begin, end, block, where):
-    """TEXT with the lines between the marker lines BEGIN and END replaced by BLOCK."""
+def marked_span(text, begin, end, where):
+    """(start, stop) of what lies between the marker lines BEGIN and END in TEXT."""
     i, j = text.find(begin), text.find(end)
     if i < 0 or j < i:
         sys.exit("%s: no %r ... %r markers" % (where, begin, end))
-    i += len(begin)
-    return text[:i] + "\n" + block + text[j:]
+    return i + len(begin) + 1, j
+
+
+def replace_between(text, begin, end, block, where):
+    """TEXT with the lines between the marker lines BEGIN and END replaced by BLOCK."""
+    i, j = marked_span(text, begin, end, where)
+    return text[:i] + block + text[j:]
