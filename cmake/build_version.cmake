@@ -21,7 +21,9 @@ file(CONFIGURE OUTPUT "${OUT}" @ONLY CONTENT [[
 
 namespace ambd::sim {
 
-const char* build_version() { return "@version@"; }
+const char* build_version() {
+  return "@version@";
+}
 
 }  // namespace ambd::sim
 ]])
