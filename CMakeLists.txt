@@ -13,6 +13,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
+# Boost.Beast / Asio (header-only): the web server (web/).
+find_package(Boost 1.74 REQUIRED)
 # sd_notify(3): READY/STATUS/WATCHDOG/STOPPING to systemd (daemon/systemd_notify.cpp).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
@@ -79,8 +81,12 @@ add_custom_target(ambd_build_version
 target_sources(ambd_sim PRIVATE ${AMBD_BUILD_VERSION_CPP})
 add_dependencies(ambd_sim ambd_build_version)
 
+# web/: the operator's HTTP API, on its own threads; reaches the RT loop only through the
+# channels (its command inbox, the status board), never the loop object.
+ambd_room(ambd_web DIRS web PUBLIC ambd_records Boost::headers Threads::Threads)
+
 # daemon/: the process (run, systemd); main.cpp is the executable.
-ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim PRIVATE PkgConfig::LIBSYSTEMD)
+ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim ambd_web PRIVATE PkgConfig::LIBSYSTEMD)
 
 add_executable(ambd daemon/main.cpp)
 target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)

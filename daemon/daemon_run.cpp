@@ -25,6 +25,8 @@
 #include "daemon/rig/sim_rig.hpp"
 #include "daemon/systemd_notify.hpp"
 #include "supervisor/supervisor.hpp"
+#include "web/command_inbox.hpp"
+#include "web/status_board.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -182,6 +184,10 @@ int run_daemon(const RunOptions& options) {
   auto telemetry = std::make_unique<TelemetryRing>();
   auto status_box = std::make_unique<StatusBox>();
   auto runout_box = std::make_unique<RunoutBox>();
+  // The web server's side of the channels: its sessions post to the inbox, which this thread
+  // drains into the loop's queue, and read the status this thread copies to the board.
+  web::CommandInbox inbox;
+  web::StatusBoard board(cfg.loop.rate_hz);
   RtLoop loop(rig, *cfg.controller, supervisor, cfg.loop,
               LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
 
@@ -238,12 +244,14 @@ int run_daemon(const RunOptions& options) {
     } else {
       records.on_event(e);
     }
+    if (e.kind == LoopEvent::Kind::kReply) (void)inbox.deliver(e.reply);
   };
 
   auto begin_shutdown = [&](const std::string& why) {
     shutting_down = true;
     shutdown_at = Clock::now();
     service.stopping(why);
+    inbox.close();  // no operator command after the land
     log(kInfo, why + ": landing, then exit (waiting at most " +
                    std::to_string(options.land_timeout_s) + " s for idle)");
     if (!coils_off_and_settled(status) || options.levitate || script_levitates) {
@@ -263,7 +271,10 @@ int run_daemon(const RunOptions& options) {
     while (telemetry->try_pop(rec)) records.on_telemetry(rec);
     (void)status_box->try_read(status);
     records.after_batch(status);
+    board.publish(status, records.counters());
     service.update(seconds_since(started), status);
+    inbox.expire(Clock::now());
+    inbox.drain_into(*commands);
 
     if (sig == SIGTERM || sig == SIGINT) {
       const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
@@ -307,6 +318,7 @@ int run_daemon(const RunOptions& options) {
     }
   }
   service.stopping(exit_code == 0 ? "exit" : "forced exit");
+  inbox.close();
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out
   LoopEvent e;
@@ -317,6 +329,7 @@ int run_daemon(const RunOptions& options) {
   TelemetryRecord rec;
   while (telemetry->try_pop(rec)) records.on_telemetry(rec);
   (void)status_box->try_read(status);
+  board.publish(status, records.counters());
   records.finish(status, exit_code);
   log(kInfo, "stopped: " + status_line(status));
   log(kInfo, exit_code == 0 ? "exit 0" : "exit " + std::to_string(exit_code));

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev        # linear algebra, matrix exponential, FFT (unsupported/Eigen/FFT)
   nlohmann-json3-dev   # config, scenarios, reports
   libcli11-dev         # command-line parsing
+  libboost-dev         # Boost.Beast / Asio: the web server (web/)
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libsystemd-dev       # sd_notify: READY/STATUS/WATCHDOG to systemd

@@ -19,7 +19,8 @@ declare -A allowed=(
   [daemon/config]="control/dsp control/plant control/controllers control/design supervisor daemon/rig daemon/rt"
   [daemon/records]="control/dsp control/plant control/controllers supervisor daemon/rig daemon/rt daemon/config"
   [daemon/sim]="control/dsp control/plant control/controllers control/design supervisor daemon/rig daemon/rt daemon/config daemon/records"
-  [daemon]="control/dsp control/plant control/controllers control/design supervisor daemon/rig daemon/rt daemon/config daemon/records daemon/sim"
+  [web]="control/dsp control/plant control/controllers supervisor daemon/rig daemon/rt daemon/config daemon/records"
+  [daemon]="control/dsp control/plant control/controllers control/design supervisor daemon/rig daemon/rt daemon/config daemon/records daemon/sim web"
 )
 rt_rooms="control/dsp control/plant control/controllers supervisor daemon/rig daemon/rt"
 # System headers an RT room must not include (the RT thread's rules: no JSON, no files or
@@ -57,10 +58,16 @@ for room in "${!allowed[@]}"; do
     esac
   done
 done
+# web/ reaches the RT loop only through its channels (the command queue, the status snapshot):
+# it may not construct or call the loop object, so it names no RtLoop.
+if grep -nE '\bRtLoop\b' web/*.hpp web/*.cpp 2>/dev/null; then
+  echo "web/: names the RT loop object (reach it through the channels only)"
+  failures=$((failures + 1))
+fi
 # Every source folder is a room with a rule (a new folder needs one here and in CMakeLists).
 while IFS= read -r dir; do
   [ -n "${allowed[$dir]+x}" ] || { echo "$dir: a folder of sources with no include rule"; failures=$((failures + 1)); }
-done < <(find control supervisor daemon -name '*.[ch]pp' -printf '%h\n' | sort -u)
+done < <(find control supervisor daemon web -name '*.[ch]pp' -printf '%h\n' | sort -u)
 
 if [ $failures -ne 0 ]; then
   echo "include_rules: $failures crossing(s)"
