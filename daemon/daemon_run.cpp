@@ -21,12 +21,16 @@
 #include "daemon/config/operator_script.hpp"
 #include "daemon/config/plant_params.hpp"
 #include "daemon/records/records.hpp"
-#include "daemon/rt/rt_loop.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/rt_loop.hpp"
 #include "daemon/systemd_notify.hpp"
 #include "supervisor/supervisor.hpp"
+#include "web/api.hpp"
+#include "web/bearer_token.hpp"
 #include "web/command_inbox.hpp"
+#include "web/command_request.hpp"
 #include "web/status_board.hpp"
+#include "web/web_server.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -118,6 +122,51 @@ std::string status_line(const LoopStatus& s) {
          (s.realtime ? "SCHED_FIFO " + std::to_string(s.priority) : std::string("SCHED_OTHER"));
 }
 
+// The web API's server, bound before anything is energised. A config it refuses (a
+// non-loopback address without TLS or allow_plain_http, a bad token file) stops the start
+// (ConfigError, exit 2); a port that is taken does not: the loop runs without it, and says so.
+std::unique_ptr<web::WebServer> make_web_server(const WebConfig& cfg, const std::string& file,
+                                                const Records& records,
+                                                std::unique_ptr<web::Api>& api,
+                                                web::ApiContext context) {
+  const bool loopback = web::is_loopback_address(cfg.address);
+  if (!loopback && !cfg.allow_plain_http) {
+    throw config::ConfigError(file + ": web.address " + cfg.address +
+                              " is not loopback: plain HTTP there needs web.allow_plain_http: "
+                              "true (TLS comes later)");
+  }
+  if (!loopback) {
+    log(kWarning, "web: plain HTTP on " + cfg.address +
+                      ": the token and every answer cross "
+                      "the network unencrypted");
+  }
+  const std::filesystem::path token_path = cfg.token_file.empty()
+                                               ? records.state_dir() / "web-token"
+                                               : std::filesystem::path(cfg.token_file);
+  bool created = false;
+  context.token = web::load_or_create_token(token_path, &created);
+  log(kInfo, "web: token " + token_path.string() + (created ? " (generated)" : ""));
+  const bool public_read = cfg.public_read.value_or(loopback);
+  context.public_read = public_read;
+  context.command_timeout =
+      std::chrono::milliseconds(static_cast<long>(cfg.command_timeout_s * 1000.0));
+  api = std::make_unique<web::Api>(std::move(context));
+  web::ServerLimits limits;
+  limits.read_timeout_s = cfg.read_timeout_s;
+  try {
+    auto server = std::make_unique<web::WebServer>(cfg.address, cfg.port, limits, *api);
+    log(kInfo,
+        "web: listening on http://" +
+            (cfg.address.find(':') != std::string::npos ? "[" + cfg.address + "]" : cfg.address) +
+            ":" + std::to_string(server->port()) + (public_read ? "" : " (reads need the token)"));
+    return server;
+  } catch (const std::system_error& e) {
+    log(kErr, "web: cannot listen on " + cfg.address + ":" + std::to_string(cfg.port) + ": " +
+                  e.what() + "; running without the web API");
+    return nullptr;
+  }
+}
+
 bool coils_off_and_settled(const LoopStatus& s) {
   return !s.coils_on && (s.state == State::kIdle || s.state == State::kFaulted);
 }
@@ -147,9 +196,9 @@ int run_daemon(const RunOptions& options) {
           : load_operator_script(
                 options.script_path, *cfg.plant,
                 dynamic_cast<const control::CompensationControl*>(cfg.controller.get()));
-  const bool script_levitates =
-      std::any_of(script.begin(), script.end(),
-                  [](const config::TimedCommand& c) { return c.kind == config::CommandKind::kLevitate; });
+  const bool script_levitates = std::any_of(
+      script.begin(), script.end(),
+      [](const config::TimedCommand& c) { return c.kind == config::CommandKind::kLevitate; });
   std::size_t next_script_command = 0;
 
   // The rotor's calibrated runout, if it was calibrated before (a corrupt or mismatched file
@@ -190,6 +239,27 @@ int run_daemon(const RunOptions& options) {
   web::StatusBoard board(cfg.loop.rate_hz);
   RtLoop loop(rig, *cfg.controller, supervisor, cfg.loop,
               LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
+  if (options.web_port) cfg.web.port = *options.web_port;
+  std::unique_ptr<web::Api> api;
+  std::unique_ptr<web::WebServer> server;
+  if (cfg.web.enabled) {
+    const plant::Plant& plant = rig.plant();
+    server = make_web_server(
+        cfg.web, path, records, api,
+        web::ApiContext{
+            inbox,
+            board,
+            records.event_log_path(),
+            axis_names,
+            "",
+            true,
+            std::chrono::milliseconds(2000),
+            [&plant, compensation](std::string_view body) {
+              return web::read_command_request(body, plant, compensation);
+            },
+            [&records](const nlohmann::ordered_json& f) { records.record_web_command(f); },
+            {}});
+  }
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread, the RT
   // one included, inherits the blocked mask, so no handler ever runs on the RT thread.
@@ -212,6 +282,7 @@ int run_daemon(const RunOptions& options) {
   std::thread rt([&] { loop.run(stop); });
   // "ambd-rt" in ps -L / top -H, and for tests that freeze this one thread.
   (void)pthread_setname_np(rt.native_handle(), "ambd-rt");
+  if (server) server->start();  // after the signal mask: it inherits it
   SystemdNotifier notifier;
   ServiceNotifications service(notifier);
   if (notifier.enabled()) {
@@ -318,7 +389,8 @@ int run_daemon(const RunOptions& options) {
     }
   }
   service.stopping(exit_code == 0 ? "exit" : "forced exit");
-  inbox.close();
+  inbox.close();  // its answers go to the server's queue, still there
+  if (server) server->stop();
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out
   LoopEvent e;

@@ -8,8 +8,8 @@
 namespace ambd::daemon {
 
 struct RunOptions {
-  std::string config_path;           ///< default kDefaultConfigFile
-  bool levitate = false;             ///< send levitate as the first operator command
+  std::string config_path;  ///< default kDefaultConfigFile
+  bool levitate = false;    ///< send levitate as the first operator command
   /// Operator commands to send at their times from the start (daemon/config/operator_script.hpp).
   std::string script_path;
   std::optional<double> duration_s;  ///< overrides the config's duration_s
@@ -19,6 +19,7 @@ struct RunOptions {
   /// STATE_DIRECTORY that systemd sets (empty: not given).
   std::string log_dir;
   std::string state_dir;
+  std::optional<int> web_port;  ///< overrides the config's web.port (0: ephemeral)
 };
 
 /// Exit codes: 0 landed (or never levitated) and stopped in order; 1 forced stop (second

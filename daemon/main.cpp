@@ -8,12 +8,12 @@
 #include <CLI/CLI.hpp>
 
 #include "daemon/config/daemon_config.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
 #include "daemon/daemon_run.hpp"
 #include "daemon/sim/build_version.hpp"
 #include "daemon/sim/harmonic_analysis.hpp"
-#include "daemon/config/json_reader.hpp"
 #include "daemon/sim/loop_design.hpp"
-#include "daemon/config/plant_params.hpp"
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/simulator.hpp"
 
@@ -167,6 +167,12 @@ int main(int argc, char** argv) {
                       "event log and trip captures (overrides records.log_dir, LOGS_DIRECTORY)");
   run_cmd->add_option("--state-dir", run_options.state_dir,
                       "counters and parameters (overrides records.state_dir, STATE_DIRECTORY)");
+  int run_web_port = 0;
+  CLI::Option* web_port_opt =
+      run_cmd
+          ->add_option("--web-port", run_web_port,
+                       "the web API's port (overrides web.port; 0: ephemeral)")
+          ->check(CLI::Range(0, 65535));
 
   std::string check_path;
   CLI::App* check_cmd =
@@ -191,6 +197,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return check_config(check_path);
     if (*run_cmd) {
       if (*duration_opt) run_options.duration_s = run_duration_s;
+      if (*web_port_opt) run_options.web_port = run_web_port;
       return ambd::daemon::run_daemon(run_options);
     }
   } catch (const ambd::config::ConfigError& e) {

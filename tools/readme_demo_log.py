@@ -6,7 +6,8 @@ instead, through demo.sh's AMBD_BINARY) with fresh log and state directories, so
 first start in a new checkout, and writes its log between the README's marker comments. The
 directories are printed as the demo's defaults, var/log and var/lib. Left out: what depends on
 the machine's load or repeats the log (overrun warnings and alarms, the script's echo of each
-command, the state mirror, the command replies); ODD_ONES_OUT below says which lines.
+command, the state mirror, the command replies, the web server's lines: its port may be taken
+by another daemon); ODD_ONES_OUT below says which lines.
 
 --check runs the demo and compares its lines with the README's by shape: the same sequence of
 message kinds, every number replaced by '#' (the rt thread's set-up and the closing status
@@ -32,7 +33,7 @@ BEGIN = "<!-- demo log: written by tools/readme_demo_log.py from scripts/demo.sh
 END = "<!-- end of demo log -->"
 DURATION_S = "9"
 ODD_ONES_OUT = re.compile(r"ambd: (t=\S+ s: overrun by |t=\S+ s alarm_(raised|cleared) in \S+:"
-                          r" overrun|script: |state \S+$|command command \d+ )")
+                          r" overrun|script: |state \S+$|command command \d+ |web: )")
 RT_SETUP = re.compile(r"ambd: (rt thread: |rt set-up refused: |running WITHOUT real-time|"
                       r"\S+ rig without real time)")
 

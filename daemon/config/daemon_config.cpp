@@ -103,6 +103,7 @@ DaemonConfig load_daemon_config(const std::string& path) {
     fi->finish();
   }
   c.records = read_records_config(root);
+  c.web = read_web_config(root);
   root.finish();
   return c;
 }

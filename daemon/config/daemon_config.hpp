@@ -11,8 +11,9 @@
 
 #include "control/controllers/controller.hpp"
 #include "control/plant/plant.hpp"
-#include "daemon/rig/fault_spec.hpp"
 #include "daemon/config/records_config.hpp"
+#include "daemon/config/web_config.hpp"
+#include "daemon/rig/fault_spec.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "supervisor/config.hpp"
 
@@ -38,6 +39,7 @@ struct DaemonConfig {
   bool fault_injection_enabled = false;
   std::vector<FaultSpec> faults;
   RecordsConfig records{};  ///< event log, counters, trip captures (records.hpp)
+  WebConfig web{};          ///< the operator's HTTP API (web/)
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on

@@ -10,9 +10,9 @@
 #include <system_error>
 #include <utility>
 
-#include "daemon/records/atomic_file.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/runout_table_json.hpp"
+#include "daemon/records/atomic_file.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -330,6 +330,14 @@ bool Records::record_param_change(const nlohmann::json& change) {
     report("event log", e);
   }
   return ok;
+}
+
+void Records::record_web_command(const nlohmann::ordered_json& fields) {
+  try {
+    log_.append(last_t_s_.load(), WallClock::now(), "web_command", fields);
+  } catch (const std::exception& e) {
+    report("event log", e);
+  }
 }
 
 fs::path Records::runout_path() const {

@@ -26,13 +26,13 @@
 #include <nlohmann/json.hpp>
 
 #include "control/controllers/runout_calibration.hpp"
+#include "daemon/config/records_config.hpp"
 #include "daemon/records/event_log.hpp"
-#include "daemon/rt/event_queue.hpp"
 #include "daemon/records/param_store.hpp"
 #include "daemon/records/persistent_counters.hpp"
-#include "daemon/config/records_config.hpp"
-#include "daemon/rt/rt_loop.hpp"
 #include "daemon/records/trip_capture.hpp"
+#include "daemon/rt/event_queue.hpp"
+#include "daemon/rt/rt_loop.hpp"
 
 namespace ambd::daemon {
 
@@ -88,6 +88,9 @@ class Records {
   /// persisted atomically, then logged and fsynced. False if it could not be persisted (the
   /// reason is on stderr and in the event log).
   bool record_param_change(const nlohmann::json& change);
+  /// For the web API: one write attempt (client, command, result: the audit), logged as a
+  /// "web_command" line; any thread.
+  void record_web_command(const nlohmann::ordered_json& fields);
 
   [[nodiscard]] const Counters& counters() const noexcept { return counters_.counters(); }
   [[nodiscard]] const ParamStore& params() const noexcept { return params_; }

@@ -1,0 +1,22 @@
+#include "daemon/config/web_config.hpp"
+
+namespace ambd::daemon {
+
+WebConfig read_web_config(config::ObjectReader& root) {
+  WebConfig c;
+  auto section = root.optional_object("web");
+  if (!section) return c;
+  c.enabled = section->boolean("enabled", c.enabled);
+  c.address = section->string("address", c.address);
+  if (c.address.empty()) section->fail("address", "must not be empty");
+  c.port = static_cast<int>(section->integer("port", c.port, 0, 65535));
+  c.token_file = section->string("token_file", c.token_file);
+  if (section->has("public_read")) c.public_read = section->boolean("public_read");
+  c.allow_plain_http = section->boolean("allow_plain_http", c.allow_plain_http);
+  c.read_timeout_s = section->number("read_timeout_s", c.read_timeout_s, {0.1, 600.0});
+  c.command_timeout_s = section->number("command_timeout_s", c.command_timeout_s, {0.01, 60.0});
+  section->finish();
+  return c;
+}
+
+}  // namespace ambd::daemon

@@ -1,0 +1,196 @@
+#include "web/api.hpp"
+
+#include <charconv>
+#include <optional>
+#include <stdexcept>
+
+#include "daemon/config/json_reader.hpp"
+#include "supervisor/reason.hpp"
+#include "web/event_lines.hpp"
+#include "web/status_json.hpp"
+
+namespace ambd::web {
+namespace {
+
+ApiResponse json_response(int status, const nlohmann::ordered_json& body) {
+  return ApiResponse{status, "application/json", body.dump() + "\n", {}};
+}
+
+ApiResponse error(int status, const std::string& why) {
+  return json_response(status, {{"error", why}});
+}
+
+ApiResponse unauthorized() {
+  ApiResponse r = error(401, "missing or wrong bearer token (Authorization: Bearer <token>)");
+  r.headers.emplace_back("WWW-Authenticate", "Bearer");
+  return r;
+}
+
+/// The value of key in a query "a=1&b=2"; nothing if absent.
+std::optional<std::string_view> query_value(std::string_view query, std::string_view key) {
+  while (!query.empty()) {
+    const std::size_t amp = query.find('&');
+    const std::string_view pair = query.substr(0, amp);
+    const std::size_t eq = pair.find('=');
+    if (pair.substr(0, eq) == key) {
+      return eq == std::string_view::npos ? std::string_view{} : pair.substr(eq + 1);
+    }
+    if (amp == std::string_view::npos) break;
+    query.remove_prefix(amp + 1);
+  }
+  return std::nullopt;
+}
+
+/// A non-negative decimal integer, whole; nothing otherwise.
+std::optional<std::uint64_t> parse_count(std::string_view text) {
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc{} || end != text.data() + text.size() || text.empty()) return std::nullopt;
+  return v;
+}
+
+struct Route {
+  const char* path;
+  const char* method;
+  bool write;
+};
+constexpr Route kRoutes[] = {
+    {"/api/v1/status", "GET", false},
+    {"/api/v1/events", "GET", false},
+    {"/api/v1/commands", "POST", true},
+    {"/metrics", "GET", false},
+};
+
+}  // namespace
+
+void Api::handle(const ApiRequest& request, const Respond& respond) {
+  const std::string_view target = request.target;
+  const std::size_t q = target.find('?');
+  const std::string_view path = target.substr(0, q);
+  const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
+  const Route* route = nullptr;
+  for (const Route& r : kRoutes) {
+    if (path == r.path) route = &r;
+  }
+  if (route == nullptr) return respond(error(404, "no such resource: " + std::string(path)));
+  if (request.method != route->method) {
+    if (route->write) audit(request, "", 405, "method not allowed");
+    ApiResponse r = error(405, request.method + " not allowed on " + std::string(path) +
+                                   " (allowed: " + route->method + ")");
+    r.headers.emplace_back("Allow", route->method);
+    return respond(r);
+  }
+  if (route->write) return post_command(request, respond);
+
+  if (!c_.public_read && !authorized(request)) {
+    return respond(failures_.blocked(request.client, FailedAttempts::Clock::now())
+                       ? error(429, "too many failed token attempts: wait a minute")
+                       : unauthorized());
+  }
+  if (path == "/api/v1/status") {
+    return respond(json_response(200, status_json(c_.status.read(), c_.axis_names)));
+  }
+  if (path == "/metrics") {
+    return respond(ApiResponse{200,
+                               "text/plain; version=0.0.4",
+                               metrics_text(c_.status.read(), c_.sessions ? c_.sessions() : 0),
+                               {}});
+  }
+  // /api/v1/events
+  std::uint64_t since = 0;
+  if (const auto v = query_value(query, "since")) {
+    const auto n = parse_count(*v);
+    if (!n) return respond(error(400, "since: must be a line number (a whole number >= 0)"));
+    since = *n;
+  }
+  const EventLines lines = read_event_lines(c_.event_log, since, kMaxEventLines);
+  respond(ApiResponse{
+      200,
+      "application/json",
+      "{\"since\":" + std::to_string(since) + ",\"next\":" + std::to_string(lines.next) +
+          ",\"count\":" + std::to_string(lines.count) + ",\"events\":" + lines.json_array + "}\n",
+      {}});
+}
+
+bool Api::authorized(const ApiRequest& request) {
+  const auto now = FailedAttempts::Clock::now();
+  if (failures_.blocked(request.client, now)) return false;
+  constexpr std::string_view kScheme = "Bearer ";
+  const std::string_view given = request.authorization;
+  const bool ok = given.substr(0, kScheme.size()) == kScheme &&
+                  equal_in_constant_time(given.substr(kScheme.size()), c_.token);
+  if (!ok) failures_.record_failure(request.client, now);
+  return ok;
+}
+
+void Api::post_command(const ApiRequest& request, const Respond& respond) {
+  if (failures_.blocked(request.client, FailedAttempts::Clock::now())) {
+    audit(request, "", 429, "refused: too many failed token attempts");
+    return respond(error(429, "too many failed token attempts: wait a minute"));
+  }
+  if (!authorized(request)) {
+    audit(request, "", 401, "refused: missing or wrong token");
+    return respond(unauthorized());
+  }
+  supervisor::OperatorCommand command;
+  try {
+    command = c_.read_command(request.body);
+  } catch (const config::ConfigError& e) {
+    audit(request, "", 400, std::string("refused: ") + e.what());
+    return respond(error(400, e.what()));
+  }
+  const std::string name(supervisor::to_string(command.type));
+  // Called once, on the main thread: only copies of what it needs, nothing of this Api's state
+  // but the audit sink (thread-safe).
+  auto on_result = [this, request, name, respond](const CommandResult& r) {
+    ApiResponse response;
+    std::string result;
+    switch (r.outcome) {
+      case CommandResult::Outcome::kReplied: {
+        const std::string reason(supervisor::to_string(r.reply.reason));
+        response = json_response(r.reply.accepted ? 202 : 409, {{"id", r.reply.id},
+                                                                {"command", name},
+                                                                {"accepted", r.reply.accepted},
+                                                                {"reason", reason}});
+        result = r.reply.accepted ? "accepted" : "refused by the supervisor: " + reason;
+        break;
+      }
+      case CommandResult::Outcome::kTimedOut:
+        response = error(504, "no reply from the control loop in time");
+        result = "timed out";
+        break;
+      case CommandResult::Outcome::kClosed:
+        response = error(503, "the daemon is stopping");
+        result = "daemon stopping";
+        break;
+    }
+    audit(request, name, response.status, result);
+    respond(std::move(response));
+  };
+  if (!c_.inbox.post(command, c_.command_timeout, on_result)) {
+    audit(request, name, 503, "refused: command inbox full or closed");
+    respond(error(503, "the daemon takes no commands now (stopping, or too many pending)"));
+  }
+}
+
+void Api::refused_by_transport(const ApiRequest& request, int status,
+                               const std::string& why) const {
+  if (request.method != "GET" && request.method != "HEAD") {
+    audit(request, "", status, "refused: " + why);
+  }
+}
+
+void Api::audit(const ApiRequest& request, const std::string& command, int status,
+                const std::string& result) const {
+  if (!c_.audit) return;
+  nlohmann::ordered_json f;
+  f["client"] = request.client;
+  f["method"] = request.method;
+  f["target"] = request.target;
+  if (!command.empty()) f["command"] = command;
+  f["status"] = status;
+  f["result"] = result;
+  c_.audit(f);
+}
+
+}  // namespace ambd::web
