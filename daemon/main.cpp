@@ -10,6 +10,7 @@
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/plant_params.hpp"
+#include "daemon/ctl.hpp"
 #include "daemon/daemon_run.hpp"
 #include "daemon/sim/build_version.hpp"
 #include "daemon/sim/harmonic_analysis.hpp"
@@ -174,6 +175,18 @@ int main(int argc, char** argv) {
                        "the web API's port (overrides web.port; 0: ephemeral)")
           ->check(CLI::Range(0, 65535));
 
+  ambd::daemon::CtlOptions ctl_options;
+  CLI::App* ctl_cmd = app.add_subcommand(
+      "ctl",
+      "The web API from a shell: status, levitate, land, set-speed HZ, ... (docs/web-api.md)");
+  ctl_cmd->add_option("--host", ctl_options.host, "the daemon's web.address");
+  ctl_cmd->add_option("--port", ctl_options.port, "the daemon's web.port")
+      ->check(CLI::Range(1, 65535));
+  ctl_cmd->add_option(
+      "--token-file", ctl_options.token_file,
+      "the bearer token (default $STATE_DIRECTORY/web-token, else var/lib/web-token)");
+  ctl_cmd->add_option("words", ctl_options.words, "the command and its argument")->required();
+
   std::string check_path;
   CLI::App* check_cmd =
       app.add_subcommand("check-config", "Validate a daemon config; exit 2 with file:line:key");
@@ -195,6 +208,7 @@ int main(int argc, char** argv) {
     }
     if (*analyze_cmd) return analyze(scenario_path, analyze_speed_hz);
     if (*check_cmd) return check_config(check_path);
+    if (*ctl_cmd) return ambd::daemon::run_ctl(ctl_options);
     if (*run_cmd) {
       if (*duration_opt) run_options.duration_s = run_duration_s;
       if (*web_port_opt) run_options.web_port = run_web_port;

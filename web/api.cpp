@@ -12,8 +12,13 @@
 namespace ambd::web {
 namespace {
 
+// Bytes a client sent (a path, a key in a body) may not be UTF-8: replaced, never thrown on.
+std::string dump(const nlohmann::ordered_json& j) {
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 ApiResponse json_response(int status, const nlohmann::ordered_json& body) {
-  return ApiResponse{status, "application/json", body.dump() + "\n", {}};
+  return ApiResponse{status, "application/json", dump(body) + "\n", {}};
 }
 
 ApiResponse error(int status, const std::string& why) {
@@ -190,7 +195,7 @@ void Api::audit(const ApiRequest& request, const std::string& command, int statu
   if (!command.empty()) f["command"] = command;
   f["status"] = status;
   f["result"] = result;
-  c_.audit(f);
+  c_.audit(nlohmann::ordered_json::parse(dump(f)));  // the event log's dump must not throw
 }
 
 }  // namespace ambd::web

@@ -3,7 +3,9 @@
 #include <pthread.h>
 
 #include <chrono>
+#include <cstdio>
 #include <optional>
+#include <system_error>
 #include <thread>
 
 #include <boost/asio/dispatch.hpp>
@@ -29,8 +31,12 @@ std::chrono::milliseconds ms(double s) {
 }
 
 ApiResponse plain_error(int status, const std::string& why) {
-  return ApiResponse{
-      status, "application/json", nlohmann::ordered_json{{"error", why}}.dump() + "\n", {}};
+  return ApiResponse{status,
+                     "application/json",
+                     nlohmann::ordered_json{{"error", why}}.dump(
+                         -1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) +
+                         "\n",
+                     {}};
 }
 
 // One connection: read a request (limits, timeout), hand it to the Api, write its answer,
@@ -146,10 +152,18 @@ struct WebServer::Impl {
     const auto ip = net::ip::make_address(address, ec);
     if (ec) throw config::ConfigError("web.address: \"" + address + "\" is not an IP address");
     const tcp::endpoint endpoint(ip, static_cast<unsigned short>(port));
-    acceptor.open(endpoint.protocol());
-    acceptor.set_option(net::socket_base::reuse_address(true));
-    acceptor.bind(endpoint);  // throws std::system_error: port taken, address not ours
-    acceptor.listen(net::socket_base::max_listen_connections);
+    // Asio's own exceptions are not std::system_error: check each step's code instead.
+    auto check = [](const beast::error_code& e, const char* step) {
+      if (e) throw std::system_error(e.value(), std::generic_category(), step);
+    };
+    acceptor.open(endpoint.protocol(), ec);
+    check(ec, "socket");
+    acceptor.set_option(net::socket_base::reuse_address(true), ec);
+    check(ec, "SO_REUSEADDR");
+    acceptor.bind(endpoint, ec);  // the port is taken, the address is not this host's
+    check(ec, "bind");
+    acceptor.listen(net::socket_base::max_listen_connections, ec);
+    check(ec, "listen");
     api.set_sessions([this] { return sessions.load(); });
   }
 
@@ -184,7 +198,17 @@ int WebServer::port() const noexcept {
 
 void WebServer::start() {
   impl_->accept();
-  impl_->thread = std::thread([this] { impl_->io.run(); });
+  impl_->thread = std::thread([this] {
+    // A handler that throws must not end the daemon (std::terminate): log it, serve on.
+    for (;;) {
+      try {
+        impl_->io.run();
+        return;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "<3>ambd: web: request handler failed: %s\n", e.what());
+      }
+    }
+  });
   (void)pthread_setname_np(impl_->thread.native_handle(), "ambd-web");
 }
 

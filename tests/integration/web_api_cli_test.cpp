@@ -210,6 +210,9 @@ TEST(WebApiCli, StatusCommandsErrorsAndTheLoopKeepsRunning) {
   const std::string big = R"({"command": "land", "pad": ")" + std::string(17000, 'a') + "\"}";
   EXPECT_EQ(command(port, big, token).status, 413);
   EXPECT_EQ(request(port, http::verb::get, "/api/v1/nothing").status, 404);
+  // Bytes that are not UTF-8 in the path and the body: answered, not thrown on.
+  EXPECT_EQ(request(port, http::verb::get, "/api/v1/\xff\xfe").status, 404);
+  EXPECT_EQ(command(port, "{\"command\": \"land\", \"\xff\": 1}", token).status, 400);
   EXPECT_EQ(request(port, http::verb::delete_, "/api/v1/status").status, 405);
   EXPECT_EQ(request(port, http::verb::get, "/api/v1/commands").status, 405);
   EXPECT_EQ(request(port, http::verb::get, "/api/v1/events?since=x").status, 400);
@@ -273,7 +276,7 @@ TEST(WebApiCli, StatusCommandsErrorsAndTheLoopKeepsRunning) {
   }
   EXPECT_EQ(audited_401, 2);
   EXPECT_EQ(audited_202, 2);
-  EXPECT_EQ(audited_400, 5);
+  EXPECT_EQ(audited_400, 6);
   EXPECT_EQ(audited_413, 1);
   EXPECT_TRUE(levitated);
   const auto next = ev["next"].get<std::uint64_t>();
@@ -294,6 +297,36 @@ TEST(WebApiCli, StatusCommandsErrorsAndTheLoopKeepsRunning) {
   expect_loop_runs(port);
 
   EXPECT_EQ(d.stop(), 0) << d.output();
+}
+
+// `ambd ctl`: the same API from a shell; its exit code follows the HTTP answer.
+TEST(WebApiCli, CtlDrivesTheDaemonAndExitsByTheAnswer) {
+  const fs::path dir = ambd::test::fresh_scratch_dir("ambd_web_cli", "ctl");
+  Daemon d(dir, config_with_web(dir, nlohmann::json::object()));
+  ASSERT_GT(d.port(), 0) << d.output();
+  const std::string ctl = "ctl --port " + std::to_string(d.port()) + " --token-file " +
+                          (dir / "state" / "web-token").string() + " ";
+  const auto st = ambd::test::run_ambd(ctl + "status");
+  ASSERT_EQ(st.exit_code, 0) << st.output;
+  EXPECT_EQ(nlohmann::json::parse(st.output)["state"], "idle");
+  const auto lev = ambd::test::run_ambd(ctl + "levitate");
+  EXPECT_EQ(lev.exit_code, 0) << lev.output;
+  EXPECT_TRUE(wait_for_state(d.port(), "levitated"));
+  const auto again = ambd::test::run_ambd(ctl + "levitate");
+  EXPECT_EQ(again.exit_code, 1) << again.output;  // 409
+  EXPECT_NE(again.output.find("wrong_state"), std::string::npos) << again.output;
+  EXPECT_EQ(ambd::test::run_ambd(ctl + "set-speed fast").exit_code, 2);
+  EXPECT_EQ(ambd::test::run_ambd(ctl + "set-speed 4").exit_code, 0);
+  const fs::path wrong = dir / "wrong-token";
+  std::ofstream(wrong) << "0123456789abcdef0123\n";
+  const auto refused = ambd::test::run_ambd("ctl --port " + std::to_string(d.port()) +
+                                            " --token-file " + wrong.string() + " land");
+  EXPECT_EQ(refused.exit_code, 3) << refused.output;  // 401
+  EXPECT_EQ(state_of(d.port()), "levitated");
+  EXPECT_EQ(ambd::test::run_ambd(ctl + "land").exit_code, 0);
+  EXPECT_TRUE(wait_for_state(d.port(), "idle"));
+  EXPECT_EQ(d.stop(), 0) << d.output();
+  EXPECT_EQ(ambd::test::run_ambd(ctl + "status").exit_code, 4);  // nobody listening
 }
 
 TEST(WebApiCli, PlainHttpOffLoopbackNeedsItsFlag) {

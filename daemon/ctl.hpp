@@ -1,0 +1,25 @@
+#pragma once
+// `ambd ctl`: the web API from a shell on the rig PC (docs/web-api.md, "ambd ctl"), for
+// operators over ssh and for scripts. Prints the answer's body; the exit code follows the
+// HTTP answer.
+#include <string>
+#include <vector>
+
+namespace ambd::daemon {
+
+struct CtlOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  /// The bearer token's file; empty: $STATE_DIRECTORY/web-token, else var/lib/web-token.
+  std::string token_file;
+  double timeout_s = 5.0;
+  /// status | metrics | events [N] | levitate | land | set-speed HZ | compensation on|off |
+  /// calibrate-runout S | reset
+  std::vector<std::string> words;
+};
+
+/// Exit codes: 0 2xx; 1 409 (the supervisor refused); 2 bad usage or another 4xx (400, 404,
+/// 405, 413); 3 401 or 429 (the token); 4 no answer or 5xx.
+int run_ctl(const CtlOptions& options);
+
+}  // namespace ambd::daemon
