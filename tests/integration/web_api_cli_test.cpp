@@ -30,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
+#include "web/http_client.hpp"
 
 namespace {
 
@@ -46,32 +47,13 @@ struct Reply {
   [[nodiscard]] nlohmann::json json() const { return nlohmann::json::parse(body); }
 };
 
-// One request on its own connection; a client-side timeout turns a stalled server into a
-// failed request (status 0) rather than a hung test.
+// One request on its own connection (ambd ctl's client); a client-side timeout turns a stalled
+// server into a failed request (status 0) rather than a hung test.
 Reply request(int port, http::verb method, const std::string& target, const std::string& body = "",
               const std::string& token = "") {
-  net::io_context io;
-  beast::tcp_stream stream(io);
-  stream.expires_after(5s);
-  beast::error_code ec;
-  stream.connect(
-      tcp::endpoint(net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)), ec);
-  if (ec) return {};
-  http::request<http::string_body> req(method, target, 11);
-  req.set(http::field::host, "127.0.0.1");
-  if (!token.empty()) req.set(http::field::authorization, "Bearer " + token);
-  if (!body.empty()) {
-    req.set(http::field::content_type, "application/json");
-    req.body() = body;
-  }
-  req.prepare_payload();
-  http::write(stream, req, ec);
-  if (ec) return {};
-  beast::flat_buffer buffer;
-  http::response<http::string_body> res;
-  http::read(stream, buffer, res, ec);
-  if (ec) return {};
-  return Reply{static_cast<int>(res.result_int()), res.body()};
+  const auto a = ambd::web::http_request("127.0.0.1", port, std::string(http::to_string(method)),
+                                         target, body, token, 5.0);
+  return Reply{a.status, a.body};
 }
 
 Reply status(int port) {
