@@ -12,6 +12,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -170,8 +171,15 @@ struct WebServer::Impl {
   void accept() {
     acceptor.async_accept(net::make_strand(io), [this](beast::error_code ec, tcp::socket s) {
       if (ec == net::error::operation_aborted) return;
-      if (!ec) std::make_shared<Session>(std::move(s), limits, api, sessions)->start();
-      accept();
+      if (!ec) {
+        std::make_shared<Session>(std::move(s), limits, api, sessions)->start();
+        return accept();
+      }
+      // Out of file descriptors or the like: try again a little later, not in a busy loop.
+      retry.expires_after(std::chrono::milliseconds(100));
+      retry.async_wait([this](beast::error_code e) {
+        if (!e) accept();
+      });
     });
   }
 
@@ -181,6 +189,7 @@ struct WebServer::Impl {
   std::atomic<std::size_t> sessions{0};
   net::io_context io{1};
   tcp::acceptor acceptor;
+  net::steady_timer retry{io};
   std::thread thread;
 };
 

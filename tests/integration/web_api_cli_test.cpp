@@ -311,6 +311,20 @@ TEST(WebApiCli, CtlDrivesTheDaemonAndExitsByTheAnswer) {
   EXPECT_EQ(ambd::test::run_ambd(ctl + "status").exit_code, 4);  // nobody listening
 }
 
+// web.public_read false: reads need the token too.
+TEST(WebApiCli, ReadsNeedTheTokenWithoutPublicRead) {
+  const fs::path dir = ambd::test::fresh_scratch_dir("ambd_web_cli", "private");
+  Daemon d(dir, config_with_web(dir, {{"public_read", false}}));
+  ASSERT_GT(d.port(), 0) << d.output();
+  EXPECT_EQ(status(d.port()).status, 401);
+  EXPECT_EQ(request(d.port(), http::verb::get, "/metrics").status, 401);
+  EXPECT_EQ(request(d.port(), http::verb::get, "/api/v1/events", "", "wrong-token").status, 401);
+  const Reply ok = request(d.port(), http::verb::get, "/api/v1/status", "", d.token());
+  EXPECT_EQ(ok.status, 200);
+  EXPECT_EQ(ok.json()["state"], "idle");
+  EXPECT_EQ(d.stop(), 0) << d.output();
+}
+
 TEST(WebApiCli, PlainHttpOffLoopbackNeedsItsFlag) {
   const fs::path dir = ambd::test::fresh_scratch_dir("ambd_web_cli", "plain");
   const std::string dirs =
