@@ -134,7 +134,7 @@ int run_daemon(const RunOptions& options) {
   // (exit 2) before anything is energised.
   apply_directory_overrides(cfg.records, options.log_dir, options.state_dir,
                             std::getenv("LOGS_DIRECTORY"), std::getenv("STATE_DIRECTORY"));
-  Records records(cfg.records, cfg.loop.rate_hz, cfg.plant->axes(), path);
+  Records records(cfg.records, cfg.loop.rate_hz, cfg.plant->axis_names(), path);
   log(kInfo, "records: event log " + records.event_log_path().string() + ", state " +
                  records.state_dir().string());
 

@@ -281,4 +281,12 @@ std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std:
   return controller;
 }
 
+std::unique_ptr<control::Controller> read_controller_value(ObjectReader& root, std::size_t axes,
+                                                           double control_period_s) {
+  ObjectReader section = root.object_or_file("controller");
+  auto controller = make_controller(section, axes, control_period_s);
+  section.finish();
+  return controller;
+}
+
 }  // namespace ambd::config

@@ -13,4 +13,9 @@ namespace ambd::config {
 std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std::size_t axes,
                                                      double control_period_s);
 
+/// The "controller" key of a daemon config or scenario: a section, or the path of a file
+/// holding one.
+std::unique_ptr<control::Controller> read_controller_value(ObjectReader& root, std::size_t axes,
+                                                           double control_period_s);
+
 }  // namespace ambd::config

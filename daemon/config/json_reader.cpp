@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -156,6 +157,11 @@ JsonSource load_json_file(const std::string& path) {
   return parse_json(text.str(), path);
 }
 
+std::string resolve_repo_path(const std::string& path) {
+  if (path.empty() || path.front() == '/' || std::filesystem::exists(path)) return path;
+  return std::string(AMBD_SOURCE_DIR) + "/" + path;
+}
+
 ObjectReader::ObjectReader(const JsonSource& source, const nlohmann::json& value,
                            std::string pointer)
     : source_(&source), value_(&value), pointer_(std::move(pointer)) {
@@ -270,6 +276,25 @@ std::optional<ObjectReader> ObjectReader::optional_object(std::string_view key) 
   return object(key);
 }
 
+ObjectReader ObjectReader::object_or_file(std::string_view key, std::string_view wrapper) {
+  const auto& v = require(key);
+  if (v.is_object()) return ObjectReader(*source_, v, child_pointer(key));
+  if (!v.is_string()) fail(key, "must be an object or the path of a file, got " + describe(v));
+  auto file =
+      std::make_shared<const JsonSource>(load_json_file(resolve_repo_path(v.get<std::string>())));
+  if (wrapper.empty()) {
+    ObjectReader section(*file, file->root, "");
+    section.owned_source_ = std::move(file);
+    return section;
+  }
+  ObjectReader root(*file, file->root, "");
+  (void)root.string("description", "");
+  ObjectReader section = root.object(wrapper);
+  root.finish();
+  section.owned_source_ = std::move(file);
+  return section;
+}
+
 ArrayReader ObjectReader::array(std::string_view key) {
   const auto& v = require(key);
   return ArrayReader(*source_, v, child_pointer(key));
@@ -283,6 +308,20 @@ void ObjectReader::finish() const {
       fail(it.key(),
            "unknown key" + (known.empty() ? std::string() : " (known here: " + known + ")"));
     }
+  }
+}
+
+std::string ObjectReader::dotted(std::string_view key) const {
+  std::string path = pointer_.empty() ? std::string() : pointer_.substr(1);
+  for (char& c : path) {
+    if (c == '/') c = '.';
+  }
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+void ObjectReader::refuse_renamed(std::string_view old_key, std::string_view new_name) const {
+  if (value_->contains(old_key)) {
+    fail(old_key, "`" + dotted(old_key) + "` is now " + std::string(new_name));
   }
 }
 

@@ -3,6 +3,7 @@
 // keys are errors, and every error names the file, the line, the key and the rule broken.
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -34,6 +35,10 @@ struct JsonSource {
 JsonSource parse_json(std::string_view text, std::string name);
 /// Reads and parses a file; a missing file throws ConfigError.
 JsonSource load_json_file(const std::string& path);
+
+/// A path as written in a config, scenario or on the command line: absolute, relative to the
+/// working directory if it exists there, else relative to the repository root (AMBD_SOURCE_DIR).
+[[nodiscard]] std::string resolve_repo_path(const std::string& path);
 
 /// Inclusive numeric range.
 struct Range {
@@ -68,12 +73,22 @@ class ObjectReader {
                                    std::string fallback);
   [[nodiscard]] ObjectReader object(std::string_view key);
   [[nodiscard]] std::optional<ObjectReader> optional_object(std::string_view key);
+  /// A section written inline or as the path of a JSON file (resolve_repo_path) holding it;
+  /// with wrapper non-empty the file is {"description", wrapper: {...}} and the section is
+  /// its wrapper member. The reader keeps the file it loaded alive.
+  [[nodiscard]] ObjectReader object_or_file(std::string_view key, std::string_view wrapper = {});
   [[nodiscard]] ArrayReader array(std::string_view key);
   /// The raw value (for sections read elsewhere); marks the key used.
   [[nodiscard]] const nlohmann::json& raw(std::string_view key);
 
   /// Throws ConfigError naming the first key that no accessor asked for.
   void finish() const;
+
+  /// A key of an older schema: present, it throws "`old` is now new_name" (old as a dotted
+  /// path from the document's root), so an old file fails clearly rather than silently.
+  void refuse_renamed(std::string_view old_key, std::string_view new_name) const;
+  /// The dotted path of key from the document's root ("loop.stuck_samples").
+  [[nodiscard]] std::string dotted(std::string_view key) const;
 
   /// Throws ConfigError "file:line: /pointer/key: rule".
   [[noreturn]] void fail(std::string_view key, std::string_view rule) const;
@@ -87,6 +102,7 @@ class ObjectReader {
   const nlohmann::json& require(std::string_view key);
   [[nodiscard]] std::string child_pointer(std::string_view key) const;
 
+  std::shared_ptr<const JsonSource> owned_source_;  ///< a file object_or_file loaded
   const JsonSource* source_;
   const nlohmann::json* value_;
   std::string pointer_;

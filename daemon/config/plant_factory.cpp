@@ -32,10 +32,10 @@ constexpr std::array<ParamSpec, 15> kCommonSpecs{{
     {"journal_radius", "m", kPositive},
     {"friction_slip_speed", "m/s", kPositive},
     {"contact_rearm_gap", "m", kNonNegative},
-    {"eccentricity", "m", kNonNegative},
-    {"unbalance_phase", "deg", kAnyFinite},
-    {"noise_rms", "m", kNonNegative},
-    {"current_noise_rms", "A", kNonNegative},
+    {"eccentricity_m", "m", kNonNegative},
+    {"unbalance_phase_deg", "deg", kAnyFinite},
+    {"noise_rms_m", "m", kNonNegative},
+    {"current_noise_rms_A", "A", kNonNegative},
     {"m", "kg", kPositive},
 }};
 
@@ -54,8 +54,8 @@ constexpr std::array<ParamSpec, 11> kModelCSpecs{{
     {"k_i_A", "N/A", kPositive},
     {"k_x_B", "N/m", kNonNegative},
     {"k_i_B", "N/A", kPositive},
-    {"couple_eccentricity", "m", kNonNegative},
-    {"couple_phase", "deg", kAnyFinite},
+    {"couple_eccentricity_m", "m", kNonNegative},
+    {"couple_phase_deg", "deg", kAnyFinite},
 }};
 
 template <std::size_t N, std::size_t M>
@@ -131,7 +131,7 @@ plant::TouchdownParams touchdown_of(const PlantParamSet& s) {
 }
 
 plant::SensorNoiseParams noise_of(const PlantParamSet& s) {
-  return {s.at("noise_rms"), s.at("current_noise_rms")};
+  return {s.at("noise_rms_m"), s.at("current_noise_rms_A")};
 }
 
 int read_sub_steps(ObjectReader& plant_section, double control_period_s) {
@@ -167,8 +167,8 @@ std::unique_ptr<plant::Plant> make_model_a(ObjectReader& plant_section, ObjectRe
   p.gravity_m_s2 = s.at("g");
   p.amplifier = amplifier_of(s);
   p.touchdown = touchdown_of(s);
-  p.unbalance_eccentricity_m = s.at("eccentricity");
-  p.unbalance_phase_rad = s.at("unbalance_phase") * kDegToRad;
+  p.unbalance_eccentricity_m = s.at("eccentricity_m");
+  p.unbalance_phase_rad = s.at("unbalance_phase_deg") * kDegToRad;
   p.runout = s.runout;
   p.noise = noise_of(s);
   p.sub_steps = read_sub_steps(plant_section, control_period_s);
@@ -196,8 +196,8 @@ std::unique_ptr<plant::Plant> make_model_b(ObjectReader& plant_section, ObjectRe
   p.bearing = hybrid_bearing_params(s);
   p.current_limit_A = s.at("current_limit");
   p.touchdown = touchdown_of(s);
-  p.unbalance_eccentricity_m = s.at("eccentricity");
-  p.unbalance_phase_rad = s.at("unbalance_phase") * kDegToRad;
+  p.unbalance_eccentricity_m = s.at("eccentricity_m");
+  p.unbalance_phase_rad = s.at("unbalance_phase_deg") * kDegToRad;
   p.runout = s.runout;
   p.noise = noise_of(s);
   p.sub_steps = read_sub_steps(plant_section, control_period_s);
@@ -229,10 +229,10 @@ std::unique_ptr<plant::Plant> make_model_c(ObjectReader& plant_section, ObjectRe
   p.gravity_m_s2 = s.at("g");
   p.amplifier = amplifier_of(s);
   p.touchdown = touchdown_of(s);
-  p.unbalance_eccentricity_m = s.at("eccentricity");
-  p.unbalance_phase_rad = s.at("unbalance_phase") * kDegToRad;
-  p.couple_eccentricity_m = s.at("couple_eccentricity");
-  p.couple_phase_rad = s.at("couple_phase") * kDegToRad;
+  p.unbalance_eccentricity_m = s.at("eccentricity_m");
+  p.unbalance_phase_rad = s.at("unbalance_phase_deg") * kDegToRad;
+  p.couple_eccentricity_m = s.at("couple_eccentricity_m");
+  p.couple_phase_rad = s.at("couple_phase_deg") * kDegToRad;
   p.runout = s.runout;
   p.noise = noise_of(s);
   p.sub_steps = read_sub_steps(plant_section, control_period_s);

@@ -1,10 +1,26 @@
 #include "daemon/config/plant_params.hpp"
 
-#include <filesystem>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
 
 namespace ambd::daemon {
+namespace {
+
+// Parameter keys of the older schema, without their unit: refused naming the new key.
+void refuse_renamed_params(const config::ObjectReader& r) {
+  constexpr std::pair<std::string_view, std::string_view> kRenamed[] = {
+      {"eccentricity", "`eccentricity_m`"},
+      {"unbalance_phase", "`unbalance_phase_deg`"},
+      {"couple_eccentricity", "`couple_eccentricity_m`"},
+      {"couple_phase", "`couple_phase_deg`"},
+      {"noise_rms", "`noise_rms_m`"},
+      {"current_noise_rms", "`current_noise_rms_A`"},
+  };
+  for (const auto& [old_key, new_name] : kRenamed) r.refuse_renamed(old_key, new_name);
+}
+
+}  // namespace
 
 double PlantParamSet::at(std::string_view key) const {
   const auto it = values.find(key);
@@ -12,11 +28,6 @@ double PlantParamSet::at(std::string_view key) const {
     throw std::logic_error("plant parameter \"" + std::string(key) + "\" was never read");
   }
   return it->second;
-}
-
-std::string resolve_repo_path(const std::string& path) {
-  if (path.empty() || path.front() == '/' || std::filesystem::exists(path)) return path;
-  return std::string(AMBD_SOURCE_DIR) + "/" + path;
 }
 
 std::vector<plant::RunoutHarmonic> read_runout(const config::ArrayReader& list) {
@@ -48,6 +59,7 @@ PlantParamSet load_plant_params(const std::string& path, std::string_view model,
   }
   (void)root.string("description");
   config::ObjectReader params = root.object("params");
+  refuse_renamed_params(params);
 
   PlantParamSet set;
   set.file = path;
@@ -77,6 +89,7 @@ PlantParamSet load_plant_params(const std::string& path, std::string_view model,
 
 void apply_overrides(config::ObjectReader& overrides, std::span<const ParamSpec> specs,
                      PlantParamSet& set) {
+  refuse_renamed_params(overrides);
   for (const ParamSpec& spec : specs) {
     if (overrides.has(spec.key)) {
       set.values[std::string(spec.key)] = overrides.number(spec.key, spec.range);
@@ -87,21 +100,21 @@ void apply_overrides(config::ObjectReader& overrides, std::span<const ParamSpec>
 
 void apply_disturbances(config::ObjectReader& disturbances, bool with_couple, PlantParamSet& set) {
   if (auto u = disturbances.optional_object("unbalance")) {
-    set.values["eccentricity"] =
-        u->number("eccentricity_m", set.at("eccentricity"), config::kNonNegative);
-    set.values["unbalance_phase"] = u->number("phase_deg", set.at("unbalance_phase"));
+    set.values["eccentricity_m"] =
+        u->number("eccentricity_m", set.at("eccentricity_m"), config::kNonNegative);
+    set.values["unbalance_phase_deg"] = u->number("phase_deg", set.at("unbalance_phase_deg"));
     if (with_couple) {
-      set.values["couple_eccentricity"] =
-          u->number("couple_eccentricity_m", set.at("couple_eccentricity"), config::kNonNegative);
-      set.values["couple_phase"] = u->number("couple_phase_deg", set.at("couple_phase"));
+      set.values["couple_eccentricity_m"] =
+          u->number("couple_eccentricity_m", set.at("couple_eccentricity_m"), config::kNonNegative);
+      set.values["couple_phase_deg"] = u->number("couple_phase_deg", set.at("couple_phase_deg"));
     }
     u->finish();
   }
   if (disturbances.has("runout")) set.runout = read_runout(disturbances.array("runout"));
   if (auto n = disturbances.optional_object("noise")) {
-    set.values["noise_rms"] = n->number("rms_m", set.at("noise_rms"), config::kNonNegative);
-    set.values["current_noise_rms"] =
-        n->number("current_rms_A", set.at("current_noise_rms"), config::kNonNegative);
+    set.values["noise_rms_m"] = n->number("rms_m", set.at("noise_rms_m"), config::kNonNegative);
+    set.values["current_noise_rms_A"] =
+        n->number("current_rms_A", set.at("current_noise_rms_A"), config::kNonNegative);
     n->finish();
   }
   disturbances.finish();

@@ -32,9 +32,7 @@ struct PlantParamSet {
   [[nodiscard]] double at(std::string_view key) const;
 };
 
-/// A path as written in a config, scenario or on the command line: absolute, relative to the
-/// working directory if it exists there, else relative to the repository root (AMBD_SOURCE_DIR).
-[[nodiscard]] std::string resolve_repo_path(const std::string& path);
+using config::resolve_repo_path;
 
 /// Loads {"model": model, "description": "...", "params": {key: {"value", "unit", "source"}}}.
 /// Every key of specs is required, with its exact unit and a non-empty source; with
@@ -59,8 +57,9 @@ void apply_overrides(config::ObjectReader& overrides, std::span<const ParamSpec>
 ///                 file's values;
 ///   "runout": [...] replaces the file's list (an empty list: no runout);
 ///   "noise": {"rms_m", "current_rms_A"}; keys left out keep the file's values.
-/// Writes the keys eccentricity, unbalance_phase, couple_eccentricity, couple_phase,
-/// noise_rms, current_noise_rms of set (phases in deg, as in the file). Unknown keys throw.
+/// Writes the keys eccentricity_m, unbalance_phase_deg, couple_eccentricity_m,
+/// couple_phase_deg, noise_rms_m, current_noise_rms_A of set (phases in deg, as in the file).
+/// Unknown keys throw.
 void apply_disturbances(config::ObjectReader& disturbances, bool with_couple, PlantParamSet& set);
 
 }  // namespace ambd::daemon

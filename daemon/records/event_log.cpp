@@ -89,8 +89,14 @@ std::string_view runout_event_type(LoopEvent::Kind kind) noexcept {
 
 nlohmann::ordered_json fields_of(const supervisor::Event& e) {
   nlohmann::ordered_json f = nlohmann::ordered_json::object();
-  f["from"] = supervisor::to_string(e.from);
-  if (e.type == supervisor::EventType::kTransition) f["to"] = supervisor::to_string(e.to);
+  // One vocabulary with the simulator's report: a transition goes from -> to, any other
+  // event happens in a state.
+  if (e.type == supervisor::EventType::kTransition) {
+    f["from"] = supervisor::to_string(e.from);
+    f["to"] = supervisor::to_string(e.to);
+  } else {
+    f["state"] = supervisor::to_string(e.from);
+  }
   f["reason"] = supervisor::to_string(e.reason);
   if (e.command != supervisor::Reason::kNone) f["command"] = supervisor::to_string(e.command);
   f["value"] = e.value;

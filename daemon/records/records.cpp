@@ -47,10 +47,10 @@ double monotonic_s() {
 
 }  // namespace
 
-Records::Records(const RecordsConfig& config, double rate_hz, std::size_t axes,
-                 const std::string& config_file) try
+Records::Records(const RecordsConfig& config, double rate_hz,
+                 std::span<const std::string> axis_names, const std::string& config_file) try
     : config_(config),
-      axes_(axes),
+      axis_names_(axis_names.begin(), axis_names.end()),
       log_dir_(prepare_dir(config.log_dir, "log_dir")),
       state_dir_(prepare_dir(config.state_dir, "state_dir")),
       counters_path_(state_dir_ / kCountersName),
@@ -213,7 +213,7 @@ void Records::write_capture(PendingCapture p, std::vector<TelemetryRecord> recor
   f["to_t_s"] = round_ns(records.empty() ? p.t_s : records.back().t_s);
   f["missing_periods"] = missing_periods(records);
   try {
-    const std::string csv = capture_csv(records, axes_);
+    const std::string csv = capture_csv(records, axis_names_);
     write_file_atomically(p.file, csv);
     f["bytes"] = csv.size();
     f["write_s"] =

@@ -49,7 +49,7 @@ class Records {
   /// an unwritable state directory shows before anything is energised), opens the event log
   /// and writes its daemon_start line. Throws config::ConfigError naming the file on a
   /// corrupt counters or parameters file or a directory that cannot be written.
-  Records(const RecordsConfig& config, double rate_hz, std::size_t axes,
+  Records(const RecordsConfig& config, double rate_hz, std::span<const std::string> axis_names,
           const std::string& config_file);
   Records(const Records&) = delete;
   Records& operator=(const Records&) = delete;
@@ -121,7 +121,7 @@ class Records {
   void report(const std::string& what, const std::exception& e);
 
   RecordsConfig config_;
-  std::size_t axes_;
+  std::vector<std::string> axis_names_;  ///< the trip captures' columns
   std::filesystem::path log_dir_;
   std::filesystem::path state_dir_;
   std::filesystem::path counters_path_;

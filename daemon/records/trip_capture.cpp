@@ -37,25 +37,26 @@ std::vector<TelemetryRecord> TripCapture::window(double from_s, double to_s) con
   return out;
 }
 
-std::string capture_csv_header(std::size_t axes) {
+std::string capture_csv_header(std::span<const std::string> axis_names) {
   std::string h = "t_s,seq";
-  auto columns = [&](const char* prefix, const char* unit) {
-    for (std::size_t a = 0; a < axes; ++a) {
+  auto columns = [&](const char* prefix) {
+    for (const std::string& a : axis_names) {
       h += ',';
       h += prefix;
-      h += std::to_string(a);
-      h += unit;
+      h += a;
     }
   };
-  columns("x", "_m");
-  columns("i_ref", "_A");
-  columns("i", "_A");
+  columns("");
+  columns("i_ref_");
+  columns("i_");
   h += ",speed_hz,angle_rad,once_per_rev,state,mode\n";
   return h;
 }
 
-std::string capture_csv(const std::vector<TelemetryRecord>& records, std::size_t axes) {
-  std::string s = capture_csv_header(axes);
+std::string capture_csv(const std::vector<TelemetryRecord>& records,
+                        std::span<const std::string> axis_names) {
+  const std::size_t axes = axis_names.size();
+  std::string s = capture_csv_header(axis_names);
   s.reserve(s.size() + records.size() * (40 + axes * 48));
   char buf[64];
   auto number = [&](const char* format, double v) {

@@ -4,6 +4,7 @@
 // written on a trip to a CSV file beside the event log (docs/daemon.md, "Trip captures").
 #include <cstddef>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -42,12 +43,12 @@ class TripCapture {
   double after_s_;
 };
 
-/// The CSV header for axes axes:
-/// t_s,seq,x0_m..,i_ref0_A..,i0_A..,speed_hz,angle_rad,once_per_rev,state,mode
-[[nodiscard]] std::string capture_csv_header(std::size_t axes);
+/// The CSV header, the signals named as in a simulation report (docs/scenario.md) by the
+/// plant's axis names: t_s,seq,x,y,..,i_ref_x,..,i_x,..,speed_hz,angle_rad,once_per_rev,state,mode
+[[nodiscard]] std::string capture_csv_header(std::span<const std::string> axis_names);
 /// Header and one row per record.
 [[nodiscard]] std::string capture_csv(const std::vector<TelemetryRecord>& records,
-                                      std::size_t axes);
+                                      std::span<const std::string> axis_names);
 /// "trip-20261213T073000.123Z-zone_d.csv": the trip's wall-clock time and reason.
 [[nodiscard]] std::string capture_file_name(WallClock::time_point trip_time,
                                             supervisor::Reason reason);

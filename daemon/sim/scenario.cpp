@@ -9,10 +9,9 @@
 #include "control/controllers/stiffness_identification_control.hpp"
 
 #include "control/controllers/decoupled_lqr_controller.hpp"
-#include "control/plant/unbalance_step.hpp"
 #include "daemon/config/controller_factory.hpp"
-#include "daemon/config/fault_config.hpp"
 #include "daemon/config/json_reader.hpp"
+#include "daemon/config/loop_sections.hpp"
 #include "daemon/config/plant_factory.hpp"
 #include "daemon/config/plant_params.hpp"
 #include "daemon/config/supervisor_config.hpp"
@@ -63,28 +62,17 @@ Scenario load_scenario(const std::string& path) {
   s.description = root.string("description", "");
   s.duration_s = root.number("duration_s", config::Range{1e-3, 3600.0});
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 1L << 62));
-  s.control_rate_hz = root.number("control_rate_hz", 10000.0, config::Range{100.0, 100000.0});
+  s.control_rate_hz = config::read_control_rate_hz(root);
   s.computation_delay_samples =
       static_cast<int>(root.integer("computation_delay_samples", 1, 0, 16));
+  config::refuse_old_loop_keys(root);
 
   auto plant_section = root.object("plant");
   std::optional<ObjectReader> disturbances = root.optional_object("disturbances");
   s.plant = daemon::make_plant(plant_section, disturbances ? &*disturbances : nullptr, s.seed,
                                s.control_period_s());
 
-  // The controller is inline, or a path to a controller file of the same schema.
-  const nlohmann::json& controller_value = root.raw("controller");
-  if (controller_value.is_string()) {
-    const config::JsonSource csrc =
-        config::load_json_file(daemon::resolve_repo_path(controller_value.get<std::string>()));
-    ObjectReader c(csrc, csrc.root, "");
-    s.controller = config::make_controller(c, s.plant->axes(), s.control_period_s());
-    c.finish();
-  } else {
-    ObjectReader c(src, controller_value, "/controller");
-    s.controller = config::make_controller(c, s.plant->axes(), s.control_period_s());
-    c.finish();
-  }
+  s.controller = config::read_controller_value(root, s.plant->axes(), s.control_period_s());
 
   // A controller that models the computation delay must model the one the loop has.
   if (const auto* d = dynamic_cast<const control::DecoupledLqrController*>(s.controller.get());
@@ -118,48 +106,41 @@ Scenario load_scenario(const std::string& path) {
       root.fail("supervisor", e.what());
     }
     setup.loop.rate_hz = s.control_rate_hz;
-    setup.loop.limiter.current_limit_A =
-        daemon::plant_param(plant_section.value(), "current_limit");
-    setup.loop.sanity.max_displacement_m = 4.0 * clearance_m;
+    config::read_limiter_and_sanity(
+        root, daemon::plant_param(plant_section.value(), "current_limit"), clearance_m, setup.loop);
     setup.motor_accel_hz_per_s = setup.config.speed.max_accel_hz_per_s;
-    if (auto loop = root.optional_object("loop")) {
-      auto& l = setup.loop;
-      l.limiter.current_limit_A =
-          loop->number("current_limit_A", l.limiter.current_limit_A, kPositive);
-      l.limiter.slew_A_per_s = loop->number("slew_A_per_s", l.limiter.slew_A_per_s, kPositive);
-      l.sanity.max_displacement_m =
-          loop->number("max_displacement_m", l.sanity.max_displacement_m, kPositive);
-      l.sanity.stuck_samples = static_cast<std::uint32_t>(
-          loop->integer("stuck_samples", l.sanity.stuck_samples, 0, 1000000));
+    if (auto rig = root.optional_object("sim_rig")) {
       setup.motor_accel_hz_per_s =
-          loop->number("motor_accel_hz_per_s", setup.motor_accel_hz_per_s, kNonNegative);
-      loop->finish();
+          rig->number("motor_accel_hz_per_s", setup.motor_accel_hz_per_s, kNonNegative);
+      rig->finish();
     }
     s.supervised = std::move(setup);
-  } else if (root.has("loop")) {
-    root.fail("loop", "only with \"supervisor\" (the loop's limiter and sanity checks)");
+  } else {
+    for (const char* key : {"limiter", "sanity", "sim_rig"}) {
+      if (root.has(key)) root.fail(key, "only with \"supervisor\" (a supervised run's loop)");
+    }
   }
 
   if (root.has("commands")) {
     auto commands = root.array("commands");
     for (std::size_t i = 0; i < commands.size(); ++i) {
-      s.commands.push_back(
-          config::read_command(commands.object(i), *s.plant, s.duration_s,
-                       dynamic_cast<const control::CompensationControl*>(s.controller.get()),
-                       s.supervised.has_value()));
+      s.commands.push_back(config::read_command(
+          commands.object(i), *s.plant, s.duration_s,
+          dynamic_cast<const control::CompensationControl*>(s.controller.get()),
+          s.supervised.has_value()));
     }
-    std::stable_sort(s.commands.begin(), s.commands.end(),
-                     [](const config::TimedCommand& a, const config::TimedCommand& b) { return a.t_s < b.t_s; });
+    std::stable_sort(
+        s.commands.begin(), s.commands.end(),
+        [](const config::TimedCommand& a, const config::TimedCommand& b) { return a.t_s < b.t_s; });
   }
 
-  if (root.has("faults")) {
-    auto faults = root.array("faults");
-    if (faults.size() != 0 && !s.supervised) {
-      faults.fail(0, "faults need \"supervisor\" (they run through the daemon's loop)");
+  config::FaultInjection faults = config::read_fault_injection(root, *s.plant, s.duration_s);
+  if (faults.enabled && !faults.faults.empty()) {
+    if (!s.supervised) {
+      root.fail("fault_injection",
+                "faults need \"supervisor\" (they run through the daemon's loop)");
     }
-    s.faults =
-        config::read_faults(faults, s.plant->axis_names(), s.duration_s,
-                            dynamic_cast<const plant::UnbalanceStep*>(s.plant.get()) != nullptr);
+    s.faults = std::move(faults.faults);
   }
 
   auto windows = root.array("windows");

@@ -34,9 +34,13 @@ Event event_of(const daemon::LoopEvent& e) {
       const supervisor::Event& ev = e.event;
       out.type = std::string(supervisor::to_string(ev.type));
       out.detail["reason"] = std::string(supervisor::to_string(ev.reason));
-      out.detail["state"] = std::string(supervisor::to_string(ev.from));
+      // As in the daemon's event log: a transition goes from -> to, any other event
+      // happens in a state.
       if (ev.type == supervisor::EventType::kTransition) {
+        out.detail["from"] = std::string(supervisor::to_string(ev.from));
         out.detail["to"] = std::string(supervisor::to_string(ev.to));
+      } else {
+        out.detail["state"] = std::string(supervisor::to_string(ev.from));
       }
       if (ev.command != supervisor::Reason::kNone) {
         out.detail["command"] = std::string(supervisor::to_string(ev.command));
@@ -259,7 +263,7 @@ SimulationResult run_supervised(Scenario& s) {
       if (le.kind == daemon::LoopEvent::Kind::kRunoutCalibrated && runout_box->try_read(table)) {
         e.detail["table"] = config::runout_table_json(table, plant.axis_names());
       }
-      if (e.type == "transition" && e.detail["state"] == "compensating" &&
+      if (e.type == "transition" && e.detail["from"] == "compensating" &&
           e.detail["to"] == "fallback" && !sum.fallback_t_s) {
         sum.fallback_t_s = e.t_s;
       }

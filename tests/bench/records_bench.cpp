@@ -59,7 +59,7 @@ void BM_TripCaptureCsv(benchmark::State& state) {
     records[k].current_ref_A = {0.7071, -0.3333, 0.0, 0.0};
   }
   for (auto _ : state) {
-    const std::string csv = ambd::daemon::capture_csv(records, 2);
+    const std::string csv = ambd::daemon::capture_csv(records, std::vector<std::string>{"x", "y"});
     benchmark::DoNotOptimize(csv.data());
   }
 }

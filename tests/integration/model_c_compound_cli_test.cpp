@@ -40,8 +40,8 @@ nlohmann::json scenario(const std::string& integration, double couple_eccentrici
   std::string params = ambd::test::repo_path(s.at("plant").at("params").get<std::string>());
   if (couple_eccentricity_m > 0.0) {
     nlohmann::json p = ambd::test::read_json_file(params);
-    p["params"]["couple_eccentricity"]["value"] = couple_eccentricity_m;
-    p["params"]["couple_phase"]["value"] = 40.0;
+    p["params"]["couple_eccentricity_m"]["value"] = couple_eccentricity_m;
+    p["params"]["couple_phase_deg"]["value"] = 40.0;
     const fs::path pp = temp_path(tag + "_plant.json");
     ambd::test::write_json_file(pp, p);
     params = pp.string();

@@ -134,7 +134,7 @@ TEST(RecordsCli, TripInTheDaemonWritesTheCaptureTheEventLogNames) {
   std::string header;
   ASSERT_TRUE(std::getline(in, header)) << capture;
   EXPECT_EQ(header,
-            "t_s,seq,x0_m,x1_m,i_ref0_A,i_ref1_A,i0_A,i1_A,speed_hz,angle_rad,once_per_rev,state,"
+            "t_s,seq,x,y,i_ref_x,i_ref_y,i_x,i_y,speed_hz,angle_rad,once_per_rev,state,"
             "mode");
   // Every period from the start (the trip came within 2 s) to 0.1 s past the trip: the rig's
   // sample numbers without a gap (loop time can jump over deadlines an overrun skipped).

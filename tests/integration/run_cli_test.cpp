@@ -150,7 +150,7 @@ TEST(CheckConfigCli, UnknownKeyExitsTwoNamingLineAndKey) {
   std::ofstream(p) << "{\n"
                       "  \"plant\": {\"model\": \"A\"},\n"
                       "  \"controller\": \"config/controllers/pid_paper_a.json\",\n"
-                      "  \"rt\": {\"rate_hz\": 10000,\n"
+                      "  \"rt\": {\"cpu\": -1,\n"
                       "         \"priorty\": 80}\n"
                       "}\n";
   const CliRun r = run_ambd("check-config " + p.string());

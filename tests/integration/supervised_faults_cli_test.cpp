@@ -117,13 +117,13 @@ void expect_degraded_landing(const json& r, double detect_s, double max_speed_m_
 // "to_contact" from the fault to the first touchdown of the first run.
 json with_fault_axis(const std::string& scenario, const std::string& axis) {
   json sc = read_json_file(repo_path(scenario));
-  sc["faults"][0]["axis"] = axis;
+  sc["fault_injection"]["faults"][0]["axis"] = axis;
   const auto in = scratch_path("ambd_faults", sc["name"].get<std::string>() + "_" + axis + ".json");
   write_json_file(in, sc);
   const json first = simulate(in.string());
   if (first["supervised"]["touchdowns"].empty()) return first;
   sc["windows"].push_back({{"name", "to_contact"},
-                           {"from_s", sc["faults"][0]["t_s"]},
+                           {"from_s", sc["fault_injection"]["faults"][0]["t_s"]},
                            {"to_s", first["supervised"]["touchdowns"][0]["t_s"]}});
   write_json_file(in, sc);
   return simulate(in.string());
@@ -176,7 +176,7 @@ TEST(SupervisedFaults, ModelCXASensorNaNLandsTheOtherAxesSoftly) {
   sc["plant"] = {{"model", "C"},
                  {"params", "config/plants/paper_a_rotor.json"},
                  {"initial", {{"on_touchdown", true}}}};
-  sc["faults"][0]["axis"] = "xA";
+  sc["fault_injection"]["faults"][0]["axis"] = "xA";
   const auto in = scratch_path("ambd_faults", "sensor_nan_model_c.json");
   write_json_file(in, sc);
   const json r = simulate(in.string());
@@ -220,7 +220,7 @@ TEST(SupervisedFaults, SpeedSignalLossSwitchesCompensationOff) {
   const json start = first_event(r, "fault_start");
   const json off = first_event(r, "transition", "speed_lost", "levitated");
   ASSERT_FALSE(off.is_null());
-  EXPECT_EQ(off["state"], "compensating");
+  EXPECT_EQ(off["from"], "compensating");
   // compensation.speed_loss_dwell_s (1 ms) and a period.
   EXPECT_LE(off["t_s"].get<double>() - start["t_s"].get<double>(), 0.001 + 2e-4);
   EXPECT_EQ(r["final_state"], "levitated");

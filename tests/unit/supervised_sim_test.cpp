@@ -13,10 +13,11 @@
 #include "control/controllers/compound_controller.hpp"
 #include "control/plant/point_mass_plant.hpp"
 #include "daemon/config/controller_factory.hpp"
+#include "daemon/config/daemon_config.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/plant_params.hpp"
-#include "daemon/sim/scenario.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/sim/scenario.hpp"
 
 namespace ambd {
 namespace {
@@ -154,7 +155,8 @@ std::string load_error(const std::string& path) {
 
 TEST(SupervisedScenario, FaultsAndOperatorCommandsNeedASupervisor) {
   const std::string fault =
-      ",\n\"faults\": [{\"t_s\": 0.5, \"component\": \"speed_signal\", \"kind\": \"off\"}]";
+      ",\n\"fault_injection\": {\"enabled\": true, \"faults\": [{\"t_s\": 0.5, \"component\": "
+      "\"speed_signal\", \"kind\": \"off\"}]}";
   EXPECT_NE(load_error(write_scenario("f", fault)).find("need \"supervisor\""), std::string::npos);
   const std::string set_speed =
       ",\n\"commands\": [{\"t_s\": 0.5, \"command\": \"set_speed\", \"speed_hz\": 10}]";
@@ -168,15 +170,65 @@ TEST(SupervisedScenario, FaultsAndOperatorCommandsNeedASupervisor) {
   EXPECT_DOUBLE_EQ(s.supervised->loop.limiter.current_limit_A, 4.0);  // paper_a.json
 }
 
+// A file of the older schema fails naming the key that replaced its own (docs/config.md).
+TEST(SupervisedScenario, OldKeysAreRefusedNamingTheNewOnes) {
+  const std::string sup = ",\n\"supervisor\": \"config/supervisor/supervisor.json\"";
+  EXPECT_NE(load_error(write_scenario("old_loop", sup + ",\n\"loop\": {\"stuck_samples\": 0}"))
+                .find("/loop/stuck_samples: `loop.stuck_samples` is now `sanity.stuck_samples`"),
+            std::string::npos);
+  EXPECT_NE(load_error(write_scenario("old_limit", sup + ",\n\"loop\": {\"current_limit_A\": 3}"))
+                .find("`loop.current_limit_A` is now `limiter.current_limit_A`"),
+            std::string::npos);
+  EXPECT_NE(load_error(write_scenario("old_faults", sup + ",\n\"faults\": []"))
+                .find("`faults` is now `fault_injection.faults`"),
+            std::string::npos);
+  // The daemon config's old rate key, and a plant parameter by its old, unitless name.
+  auto daemon_error = [](const std::string& name, const std::string& extra) {
+    const auto p = std::filesystem::temp_directory_path() /
+                   ("ambd_supervised_sim_" + std::to_string(getpid()) + "_" + name + ".json");
+    std::ofstream(p) << "{\"controller\": \"config/controllers/pid_paper_a.json\", " << extra
+                     << "}\n";
+    try {
+      (void)daemon::load_daemon_config(p.string());
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(daemon_error("old_rate", "\"plant\": {\"model\": \"A\"}, \"rt\": {\"rate_hz\": 5000}")
+                .find("`rt.rate_hz` is now `control_rate_hz`"),
+            std::string::npos);
+  EXPECT_NE(daemon_error("old_param",
+                         "\"plant\": {\"model\": \"A\", \"overrides\": {\"eccentricity\": 1e-6}}")
+                .find("`plant.overrides.eccentricity` is now `eccentricity_m`"),
+            std::string::npos);
+  EXPECT_EQ(daemon_error("new_names",
+                         "\"plant\": {\"model\": \"A\", \"overrides\": "
+                         "{\"eccentricity_m\": 1e-6}}, \"control_rate_hz\": 5000"),
+            "");
+  // The new names load, and say what they set.
+  const sim::Scenario s = sim::load_scenario(write_scenario(
+      "new", sup + ",\n\"limiter\": {\"current_limit_A\": 3}, \"sanity\": {\"stuck_samples\": 0},"
+                   " \"sim_rig\": {\"motor_accel_hz_per_s\": 7}"));
+  ASSERT_TRUE(s.supervised.has_value());
+  EXPECT_DOUBLE_EQ(s.supervised->loop.limiter.current_limit_A, 3.0);
+  EXPECT_EQ(s.supervised->loop.sanity.stuck_samples, 0u);
+  EXPECT_DOUBLE_EQ(s.supervised->motor_accel_hz_per_s, 7.0);
+  // Without a supervisor the loop's sections have nothing to set.
+  EXPECT_NE(load_error(write_scenario("unsupervised", ",\n\"sanity\": {\"stuck_samples\": 0}"))
+                .find("only with \"supervisor\""),
+            std::string::npos);
+}
+
 TEST(SupervisedScenario, StrictFaultParsing) {
   const std::string sup = ",\n\"supervisor\": \"config/supervisor/supervisor.json\"";
   const std::string no_axis =
-      ",\n\"faults\": [{\"t_s\": 0.5, \"component\": "
-      "\"displacement_sensor\", \"kind\": \"off\"}]";
+      ",\n\"fault_injection\": {\"enabled\": true, \"faults\": [{\"t_s\": 0.5, \"component\": "
+      "\"displacement_sensor\", \"kind\": \"off\"}]}";
   EXPECT_NE(load_error(write_scenario("a", sup + no_axis)).find("axis"), std::string::npos);
   const std::string unknown =
-      ",\n\"faults\": [{\"t_s\": 0.5, \"component\": \"speed_signal\", "
-      "\"kind\": \"off\", \"sigma\": 1}]";
+      ",\n\"fault_injection\": {\"enabled\": true, \"faults\": [{\"t_s\": 0.5, \"component\": "
+      "\"speed_signal\", \"kind\": \"off\", \"sigma\": 1}]}";
   EXPECT_NE(load_error(write_scenario("u", sup + unknown)).find("sigma"), std::string::npos);
   const std::string reference =
       ",\n\"commands\": [{\"t_s\": 0.5, \"command\": \"reference\", \"axis\": \"x\", "

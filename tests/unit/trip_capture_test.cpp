@@ -32,6 +32,7 @@ using ambd::supervisor::Reason;
 using ambd::supervisor::State;
 
 constexpr double kRateHz = 10000.0;
+const std::vector<std::string> kAxisNames{"x", "y"};
 
 fs::path scratch_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("ambd_trip_" + std::to_string(getpid())) / name;
@@ -78,10 +79,9 @@ double monotonic_s() {
   return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
 }
 
-TEST(TripCapture, HeaderNamesEverySignalWithItsUnit) {
-  EXPECT_EQ(ambd::daemon::capture_csv_header(2),
-            "t_s,seq,x0_m,x1_m,i_ref0_A,i_ref1_A,i0_A,i1_A,speed_hz,angle_rad,once_per_rev,state,"
-            "mode\n");
+TEST(TripCapture, HeaderNamesTheSignalsAsAReportDoes) {
+  EXPECT_EQ(ambd::daemon::capture_csv_header(kAxisNames),
+            "t_s,seq,x,y,i_ref_x,i_ref_y,i_x,i_y,speed_hz,angle_rad,once_per_rev,state,mode\n");
 }
 
 TEST(TripCapture, RingKeepsTheNewestAndPushDoesNotAllocate) {
@@ -107,7 +107,7 @@ TEST(TripCapture, RingKeepsTheNewestAndPushDoesNotAllocate) {
 
 TEST(TripCapture, CsvRowsCarryTheRecordsValues) {
   std::vector<TelemetryRecord> rs{record(7), record(8), record(10)};
-  const std::string csv = ambd::daemon::capture_csv(rs, 2);
+  const std::string csv = ambd::daemon::capture_csv(rs, kAxisNames);
   std::istringstream in(csv);
   std::string header, row;
   std::getline(in, header);
@@ -125,7 +125,7 @@ TEST(Records, TripInTheDrainWritesTheCaptureTheEventLogNames) {
   cfg.trip_capture_after_s = 0.1;
   constexpr double kTrip_s = 2.5;
   {
-    Records records(cfg, kRateHz, 2, "test-config.json");
+    Records records(cfg, kRateHz, kAxisNames, "test-config.json");
     LoopStatus status;
     status.running = true;
     status.clock_origin_s = monotonic_s() - 3.0;
@@ -201,7 +201,7 @@ TEST(Records, TripInTheDrainWritesTheCaptureTheEventLogNames) {
   // The capture: 2 s before to 0.1 s after the trip, every period, values as recorded.
   const auto rows = lines_of(dir / "log" / capture);
   ASSERT_GT(rows.size(), 1u);
-  EXPECT_EQ(rows[0] + "\n", ambd::daemon::capture_csv_header(2));
+  EXPECT_EQ(rows[0] + "\n", ambd::daemon::capture_csv_header(kAxisNames));
   std::vector<TelemetryRecord> expected;
   for (std::uint64_t k = 0; k < 30000; ++k) {
     const TelemetryRecord r = record(k);
@@ -209,7 +209,7 @@ TEST(Records, TripInTheDrainWritesTheCaptureTheEventLogNames) {
   }
   ASSERT_EQ(rows.size() - 1, expected.size());
   EXPECT_NEAR(static_cast<double>(expected.size()), 21001.0, 1.0);
-  const std::string csv = ambd::daemon::capture_csv(expected, 2);
+  const std::string csv = ambd::daemon::capture_csv(expected, kAxisNames);
   std::string file_text;
   {
     std::ifstream in(dir / "log" / capture);
@@ -229,12 +229,12 @@ TEST(Records, ParameterChangesPersistAndReload) {
   cfg.log_dir = (dir / "log").string();
   cfg.state_dir = (dir / "state").string();
   {
-    Records records(cfg, kRateHz, 2, "c.json");
+    Records records(cfg, kRateHz, kAxisNames, "c.json");
     EXPECT_FALSE(records.params().loaded_from_file());
     EXPECT_TRUE(records.record_param_change({{"controller", {{"kp", 1.5}, {"kd", 0.002}}}}));
     EXPECT_TRUE(records.record_param_change({{"controller", {{"kp", 1.75}}}}));
   }
-  const Records again(cfg, kRateHz, 2, "c.json");
+  const Records again(cfg, kRateHz, kAxisNames, "c.json");
   ASSERT_TRUE(again.params().loaded_from_file());
   const nlohmann::json p = again.params().params();
   EXPECT_DOUBLE_EQ(p["controller"]["kp"].get<double>(), 1.75);
@@ -248,7 +248,7 @@ TEST(Records, ParameterChangesPersistAndReload) {
   // A corrupt parameters file stops the next start, naming it.
   std::ofstream(dir / "state" / "params.json") << "{\"format\": \"ambd-params-1\", \"params\": {";
   try {
-    const Records broken(cfg, kRateHz, 2, "c.json");
+    const Records broken(cfg, kRateHz, kAxisNames, "c.json");
     FAIL() << "a corrupt params.json was accepted";
   } catch (const ambd::config::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("params.json"), std::string::npos) << e.what();
