@@ -8,11 +8,12 @@
 #include <CLI/CLI.hpp>
 
 #include "daemon/config/daemon_config.hpp"
+#include "daemon/config/json_reader.hpp"
+#include "daemon/config/plant_params.hpp"
+#include "daemon/config_command.hpp"
 #include "daemon/daemon_run.hpp"
 #include "daemon/sim/harmonic_analysis.hpp"
-#include "daemon/config/json_reader.hpp"
 #include "daemon/sim/loop_design.hpp"
-#include "daemon/config/plant_params.hpp"
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/simulator.hpp"
 
@@ -172,6 +173,20 @@ int main(int argc, char** argv) {
       app.add_subcommand("check-config", "Validate a daemon config; exit 2 with file:line:key");
   check_cmd->add_option("file", check_path, "daemon config (JSON)")->required();
 
+  std::string effective_path;
+  bool print_schema = false;
+  CLI::App* config_cmd = app.add_subcommand(
+      "config",
+      "Print a daemon config with every default filled in, or the schema (docs/config.md)");
+  CLI::Option* effective_opt = config_cmd->add_option(
+      "--effective", effective_path,
+      "daemon config: print it as it loads, every default filled in (JSON check-config accepts)");
+  CLI::Option* schema_opt = config_cmd->add_flag(
+      "--schema", print_schema,
+      "print docs/config.md: every key the readers ask for in the shipped files");
+  effective_opt->excludes(schema_opt);
+  config_cmd->require_option(1);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -188,6 +203,14 @@ int main(int argc, char** argv) {
     }
     if (*analyze_cmd) return analyze(scenario_path, analyze_speed_hz);
     if (*check_cmd) return check_config(check_path);
+    if (*config_cmd && print_schema) {
+      std::cout << ambd::daemon::schema_markdown(AMBD_SOURCE_DIR);
+      return 0;
+    }
+    if (*config_cmd) {
+      std::cout << ambd::daemon::effective_config_text(effective_path);
+      return 0;
+    }
     if (*run_cmd) {
       if (*duration_opt) run_options.duration_s = run_duration_s;
       return ambd::daemon::run_daemon(run_options);

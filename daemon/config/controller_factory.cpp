@@ -265,6 +265,7 @@ std::unique_ptr<control::Controller> make_decoupled_lqr(ObjectReader& section,
 
 std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std::size_t axes,
                                                      double control_period_s) {
+  section.schema_section("controller");
   skip_documentation(section);
   const std::string kind =
       section.choice("kind", {"pid", "compound", "decoupled_lqr", "generalized_notch"});

@@ -13,11 +13,13 @@
 namespace ambd::daemon {
 using config::ObjectReader;
 
-DaemonConfig load_daemon_config(const std::string& path) {
+DaemonConfig load_daemon_config(const std::string& path, nlohmann::ordered_json* effective) {
   DaemonConfig c;
   c.file = path;
   const config::JsonSource src = config::load_json_file(path);
   ObjectReader root(src, src.root, "");
+  root.schema_section("daemon config");
+  if (effective != nullptr) root.record_effective(*effective);
   (void)root.string("description", "");
   (void)root.choice("rig", {"sim"}, "sim");
   c.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, 1L << 62));
@@ -27,12 +29,11 @@ DaemonConfig load_daemon_config(const std::string& path) {
 
   // The rate first: the period is needed to build the plant and the controller.
   c.loop.rate_hz = config::read_control_rate_hz(root);
-  if (auto rt = root.optional_object("rt")) {
-    c.loop.rt.priority = static_cast<int>(rt->integer("priority", c.loop.rt.priority, 1, 99));
-    c.loop.rt.cpu = static_cast<int>(rt->integer("cpu", c.loop.rt.cpu, -1, 1023));
-    c.loop.allow_non_realtime = rt->boolean("allow_non_realtime", false);
-    rt->finish();
-  }
+  ObjectReader rt = root.object_or_empty("rt");
+  c.loop.rt.priority = static_cast<int>(rt.integer("priority", c.loop.rt.priority, 1, 99));
+  c.loop.rt.cpu = static_cast<int>(rt.integer("cpu", c.loop.rt.cpu, -1, 1023));
+  c.loop.allow_non_realtime = rt.boolean("allow_non_realtime", false);
+  rt.finish();
   const double period_s = 1.0 / c.loop.rate_hz;
 
   ObjectReader plant_section = root.object("plant");
@@ -50,11 +51,9 @@ DaemonConfig load_daemon_config(const std::string& path) {
   }
 
   config::read_limiter_and_sanity(root, amplifier_limit_A, clearance_m, c.loop);
-  if (auto rc = root.optional_object("runout_calibration")) {
-    c.loop.runout.max_speed_hz =
-        rc->number("max_speed_hz", c.loop.runout.max_speed_hz, {0.1, 100.0});
-    rc->finish();
-  }
+  ObjectReader rc = root.object_or_empty("runout_calibration");
+  c.loop.runout.max_speed_hz = rc.number("max_speed_hz", c.loop.runout.max_speed_hz, {0.1, 100.0});
+  rc.finish();
   if (root.has("duration_s")) c.duration_s = root.number("duration_s", config::kPositive);
   config::FaultInjection faults = config::read_fault_injection(root, *c.plant, 1e6);
   c.fault_injection_enabled = faults.enabled;

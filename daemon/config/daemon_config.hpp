@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "control/controllers/controller.hpp"
 #include "control/plant/plant.hpp"
-#include "daemon/rig/fault_spec.hpp"
 #include "daemon/config/records_config.hpp"
+#include "daemon/rig/fault_spec.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "supervisor/config.hpp"
 
@@ -41,7 +43,10 @@ struct DaemonConfig {
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on
-/// anything wrong, unknown keys included.
-[[nodiscard]] DaemonConfig load_daemon_config(const std::string& path);
+/// anything wrong, unknown keys included. With effective, writes there the config as it was
+/// read, every default filled in and the controller and supervisor sections inline (`ambd
+/// config --effective`): a config that loads to this one.
+[[nodiscard]] DaemonConfig load_daemon_config(const std::string& path,
+                                              nlohmann::ordered_json* effective = nullptr);
 
 }  // namespace ambd::daemon

@@ -33,6 +33,7 @@ FaultKind kind_of(const std::string& name) {
 
 FaultSpec read_fault(ObjectReader r, std::span<const std::string> axis_names, double end_s,
                      bool unbalance_ok) {
+  r.schema_section("fault");
   FaultSpec f;
   f.t_s = r.number("t_s", Range{0.0, end_s});
   if (r.has("duration_s")) f.duration_s = r.number("duration_s", Range{1e-6, 1e6});

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "daemon/rig/fault_spec.hpp"
 #include "daemon/config/json_reader.hpp"
+#include "daemon/rig/fault_spec.hpp"
 
 namespace ambd::config {
 

@@ -7,10 +7,10 @@
 
 #include "control/controllers/generalized_notch.hpp"
 #include "control/controllers/generalized_notch_controller.hpp"
-#include "control/design/generalized_notch_design.hpp"
 #include "control/controllers/pid_controller.hpp"
-#include "control/plant/linear_model.hpp"
 #include "control/controllers/runout_calibration.hpp"
+#include "control/design/generalized_notch_design.hpp"
+#include "control/plant/linear_model.hpp"
 #include "daemon/config/plant_factory.hpp"
 #include "daemon/config/runout_table_json.hpp"
 

@@ -4,9 +4,9 @@
 #include <cstddef>
 #include <memory>
 
-#include "control/dsp/axes.hpp"
 #include "control/controllers/controller.hpp"
 #include "control/controllers/pid.hpp"
+#include "control/dsp/axes.hpp"
 #include "daemon/config/json_reader.hpp"
 
 namespace ambd::config {

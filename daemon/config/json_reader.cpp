@@ -104,7 +104,49 @@ std::string describe(const nlohmann::json& v) {
   return s;
 }
 
+thread_local Schema* g_schema = nullptr;
+
+// A range as docs/config.md states it.
+std::string range_text(Range r) {
+  const bool low = std::isfinite(r.min);
+  const bool high = std::isfinite(r.max);
+  if (r.min == std::numeric_limits<double>::min()) {
+    return "> 0" + (high ? " and <= " + format_number(r.max) : std::string());
+  }
+  if (low && high) return format_number(r.min) + " .. " + format_number(r.max);
+  if (low) return ">= " + format_number(r.min);
+  if (high) return "<= " + format_number(r.max);
+  return "";
+}
+
+std::string integer_range_text(long min, long max) {
+  return std::to_string(min) + " .. " + std::to_string(max);
+}
+
+std::string choices_text(const std::vector<std::string>& choices) {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "one of \"" : ", \"") + c + "\"";
+  return list;
+}
+
+std::string in_quotes(const std::string& s) {
+  return "\"" + s + "\"";
+}
+
+const nlohmann::json& empty_object() {
+  static const nlohmann::json kEmpty = nlohmann::json::object();
+  return kEmpty;
+}
+
 }  // namespace
+
+SchemaRecording::SchemaRecording() : previous_(g_schema) {
+  g_schema = &schema_;
+}
+
+SchemaRecording::~SchemaRecording() {
+  g_schema = previous_;
+}
 
 std::string format_number(double value) {
   char buf[32];
@@ -172,6 +214,57 @@ std::string ObjectReader::child_pointer(std::string_view key) const {
   return pointer_ + "/" + escape_pointer_token(key);
 }
 
+ReadTrace ObjectReader::child_trace(std::string_view key) const {
+  ReadTrace t = trace_;
+  t.path = t.path.empty() ? std::string(key) : t.path + "." + std::string(key);
+  t.effective_pointer += "/" + escape_pointer_token(key);
+  return t;
+}
+
+ObjectReader ObjectReader::child(const nlohmann::json& value, std::string_view key) const {
+  ObjectReader r(*source_, value, child_pointer(key));
+  r.trace_ = child_trace(key);
+  if (r.trace_.effective != nullptr) {
+    // Once: a section read twice keeps what its first reader wrote.
+    const nlohmann::ordered_json::json_pointer at(r.trace_.effective_pointer);
+    if (!r.trace_.effective->contains(at))
+      (*r.trace_.effective)[at] = nlohmann::ordered_json::object();
+  }
+  return r;
+}
+
+void ObjectReader::schema_section(std::string name) {
+  trace_.section = std::move(name);
+  trace_.path.clear();
+}
+
+void ObjectReader::record_effective(nlohmann::ordered_json& out) {
+  trace_.effective = &out;
+  trace_.effective_pointer.clear();
+  out = nlohmann::ordered_json::object();
+}
+
+void ObjectReader::note(std::string_view key, std::string_view type, const std::string& rule,
+                        const std::optional<std::string>& fallback, bool optional) const {
+  if (g_schema == nullptr || trace_.section.empty()) return;
+  auto& keys = (*g_schema)[trace_.section];
+  const std::string path = child_trace(key).path;
+  auto [it, added] = keys.try_emplace(path);
+  if (added) it->second.order = keys.size();
+  SchemaKey& k = it->second;
+  if (!type.empty()) k.types.emplace(type);
+  if (!rule.empty()) k.rules.insert(rule);
+  if (fallback) k.defaults.insert(*fallback);
+  k.optional = k.optional || optional;
+}
+
+void ObjectReader::put(std::string_view key, nlohmann::ordered_json value) const {
+  if (trace_.effective == nullptr) return;
+  if (value.is_number_float() && !std::isfinite(value.get<double>())) return;  // "none"
+  (*trace_.effective)[nlohmann::ordered_json::json_pointer(child_trace(key).effective_pointer)] =
+      std::move(value);
+}
+
 void ObjectReader::fail(std::string_view key, std::string_view rule) const {
   const std::string p = child_pointer(key);
   throw ConfigError(source_->where(p) + p + ": " + std::string(rule));
@@ -183,6 +276,7 @@ void ObjectReader::fail_here(std::string_view rule) const {
 }
 
 bool ObjectReader::has(std::string_view key) const {
+  note(key, "", "", std::nullopt, true);
   return value_->contains(key);
 }
 
@@ -194,7 +288,10 @@ const nlohmann::json& ObjectReader::require(std::string_view key) {
 }
 
 const nlohmann::json& ObjectReader::raw(std::string_view key) {
-  return require(key);
+  const auto& v = require(key);
+  note(key, "any", "", std::nullopt, false);
+  put(key, nlohmann::ordered_json(v));
+  return v;
 }
 
 double ObjectReader::number(std::string_view key, Range range) {
@@ -204,12 +301,16 @@ double ObjectReader::number(std::string_view key, Range range) {
   if (!std::isfinite(d) || d < range.min || d > range.max) {
     fail(key, describe_range(range) + ", got " + format_number(d));
   }
+  note(key, "number", range_text(range), std::nullopt, false);
+  put(key, d);
   return d;
 }
 
 double ObjectReader::number(std::string_view key, double fallback, Range range) {
-  if (!has(key)) return fallback;
-  return number(key, range);
+  note(key, "number", range_text(range), format_number(fallback), true);
+  if (has(key)) return number(key, range);
+  put(key, fallback);
+  return fallback;
 }
 
 long ObjectReader::integer(std::string_view key, long min, long max) {
@@ -220,38 +321,51 @@ long ObjectReader::integer(std::string_view key, long min, long max) {
     fail(key, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
                   std::to_string(n));
   }
+  note(key, "integer", integer_range_text(min, max), std::nullopt, false);
+  put(key, n);
   return n;
 }
 
 long ObjectReader::integer(std::string_view key, long fallback, long min, long max) {
-  if (!has(key)) return fallback;
-  return integer(key, min, max);
+  note(key, "integer", integer_range_text(min, max), std::to_string(fallback), true);
+  if (has(key)) return integer(key, min, max);
+  put(key, fallback);
+  return fallback;
 }
 
 bool ObjectReader::boolean(std::string_view key) {
   const auto& v = require(key);
   if (!v.is_boolean()) fail(key, "must be true or false, got " + describe(v));
+  note(key, "boolean", "", std::nullopt, false);
+  put(key, v.get<bool>());
   return v.get<bool>();
 }
 
 bool ObjectReader::boolean(std::string_view key, bool fallback) {
-  if (!has(key)) return fallback;
-  return boolean(key);
+  note(key, "boolean", "", fallback ? "true" : "false", true);
+  if (has(key)) return boolean(key);
+  put(key, fallback);
+  return fallback;
 }
 
 std::string ObjectReader::string(std::string_view key) {
   const auto& v = require(key);
   if (!v.is_string()) fail(key, "must be a string, got " + describe(v));
+  note(key, "string", "", std::nullopt, false);
+  put(key, v.get<std::string>());
   return v.get<std::string>();
 }
 
 std::string ObjectReader::string(std::string_view key, std::string fallback) {
-  if (!has(key)) return fallback;
-  return string(key);
+  note(key, "string", "", in_quotes(fallback), true);
+  if (has(key)) return string(key);
+  put(key, fallback);
+  return fallback;
 }
 
 std::string ObjectReader::choice(std::string_view key, const std::vector<std::string>& choices) {
   std::string s = string(key);
+  note(key, "", choices_text(choices), std::nullopt, false);
   for (const auto& c : choices) {
     if (c == s) return s;
   }
@@ -262,13 +376,22 @@ std::string ObjectReader::choice(std::string_view key, const std::vector<std::st
 
 std::string ObjectReader::choice(std::string_view key, const std::vector<std::string>& choices,
                                  std::string fallback) {
-  if (!has(key)) return fallback;
-  return choice(key, choices);
+  note(key, "string", choices_text(choices), in_quotes(fallback), true);
+  if (has(key)) return choice(key, choices);
+  put(key, fallback);
+  return fallback;
 }
 
 ObjectReader ObjectReader::object(std::string_view key) {
   const auto& v = require(key);
-  return ObjectReader(*source_, v, child_pointer(key));
+  note(key, "object", "", std::nullopt, false);
+  return child(v, key);
+}
+
+ObjectReader ObjectReader::object_or_empty(std::string_view key) {
+  note(key, "object", "", "{}", true);
+  if (has(key)) return object(key);
+  return child(empty_object(), key);
 }
 
 std::optional<ObjectReader> ObjectReader::optional_object(std::string_view key) {
@@ -278,13 +401,16 @@ std::optional<ObjectReader> ObjectReader::optional_object(std::string_view key) 
 
 ObjectReader ObjectReader::object_or_file(std::string_view key, std::string_view wrapper) {
   const auto& v = require(key);
-  if (v.is_object()) return ObjectReader(*source_, v, child_pointer(key));
+  note(key, "object or file path", "", std::nullopt, false);
+  if (v.is_object()) return child(v, key);
   if (!v.is_string()) fail(key, "must be an object or the path of a file, got " + describe(v));
   auto file =
       std::make_shared<const JsonSource>(load_json_file(resolve_repo_path(v.get<std::string>())));
   if (wrapper.empty()) {
     ObjectReader section(*file, file->root, "");
     section.owned_source_ = std::move(file);
+    section.trace_ = child_trace(key);
+    put(key, nlohmann::ordered_json::object());
     return section;
   }
   ObjectReader root(*file, file->root, "");
@@ -292,12 +418,19 @@ ObjectReader ObjectReader::object_or_file(std::string_view key, std::string_view
   ObjectReader section = root.object(wrapper);
   root.finish();
   section.owned_source_ = std::move(file);
+  section.trace_ = child_trace(key);  // the effective document holds the section inline
+  put(key, nlohmann::ordered_json::object());
   return section;
 }
 
 ArrayReader ObjectReader::array(std::string_view key) {
   const auto& v = require(key);
-  return ArrayReader(*source_, v, child_pointer(key));
+  note(key, "array", "", std::nullopt, false);
+  ArrayReader a(*source_, v, child_pointer(key));
+  a.trace_ = child_trace(key);
+  a.trace_.path += "[]";
+  put(key, nlohmann::ordered_json::array());
+  return a;
 }
 
 void ObjectReader::finish() const {
@@ -339,8 +472,28 @@ void ArrayReader::fail_here(std::string_view rule) const {
   throw ConfigError(source_->where(pointer_) + pointer_ + ": " + std::string(rule));
 }
 
+void ArrayReader::note(std::string_view type, const std::string& rule) const {
+  if (g_schema == nullptr || trace_.section.empty()) return;
+  auto& keys = (*g_schema)[trace_.section];
+  auto [it, added] = keys.try_emplace(trace_.path);
+  if (added) it->second.order = keys.size();
+  it->second.types.emplace(type);
+  if (!rule.empty()) it->second.rules.insert(rule);
+}
+
+void ArrayReader::put(std::size_t index, nlohmann::ordered_json value) const {
+  if (trace_.effective == nullptr) return;
+  (*trace_.effective)[nlohmann::ordered_json::json_pointer(
+      trace_.effective_pointer + "/" + std::to_string(index))] = std::move(value);
+}
+
 ObjectReader ArrayReader::object(std::size_t index) const {
-  return ObjectReader(*source_, value_->at(index), pointer_ + "/" + std::to_string(index));
+  ObjectReader r(*source_, value_->at(index), pointer_ + "/" + std::to_string(index));
+  note("object", "");
+  r.trace_ = trace_;
+  r.trace_.effective_pointer += "/" + std::to_string(index);
+  put(index, nlohmann::ordered_json::object());
+  return r;
 }
 
 double ArrayReader::number(std::size_t index, Range range) const {
@@ -350,6 +503,8 @@ double ArrayReader::number(std::size_t index, Range range) const {
   if (!std::isfinite(d) || d < range.min || d > range.max) {
     fail(index, describe_range(range) + ", got " + format_number(d));
   }
+  note("number", range_text(range));
+  put(index, d);
   return d;
 }
 
@@ -361,6 +516,8 @@ long ArrayReader::integer(std::size_t index, long min, long max) const {
     fail(index, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
                     std::to_string(n));
   }
+  note("integer", integer_range_text(min, max));
+  put(index, n);
   return n;
 }
 

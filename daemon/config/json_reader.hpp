@@ -52,6 +52,43 @@ inline constexpr Range kAnyFinite{};
 
 class ArrayReader;
 
+/// One key the readers asked for, as docs/config.md lists it (SchemaRecording).
+struct SchemaKey {
+  std::size_t order = 0;           ///< when it was first asked for
+  std::set<std::string> types;     ///< "number", "integer", "boolean", "string", ...
+  std::set<std::string> rules;     ///< ranges and choices
+  std::set<std::string> defaults;  ///< the fallbacks the readers gave
+  bool optional = false;           ///< read with a fallback, or asked whether it is there
+};
+/// Section name -> dotted path in it ("limiter.current_limit_A", "windows[].name") -> key.
+using Schema = std::map<std::string, std::map<std::string, SchemaKey>>;
+
+/// While one is alive, every reader of a named section (ObjectReader::schema_section) on this
+/// thread records the keys it is asked for: the schema as the readers themselves apply it,
+/// for `ambd config --schema` (docs/config.md). Nests: the innermost one records.
+class SchemaRecording {
+ public:
+  SchemaRecording();
+  ~SchemaRecording();
+  SchemaRecording(const SchemaRecording&) = delete;
+  SchemaRecording& operator=(const SchemaRecording&) = delete;
+  [[nodiscard]] const Schema& schema() const { return schema_; }
+
+ private:
+  Schema schema_;
+  Schema* previous_;
+};
+
+/// Where a reader's keys go besides its caller: the schema section and path they are
+/// documented under, and the effective document (`ambd config --effective`) with this
+/// object's place in it. Children inherit it, one level down.
+struct ReadTrace {
+  std::string section;  ///< empty: not documented
+  std::string path;     ///< dotted, "[]" for an array's elements
+  nlohmann::ordered_json* effective = nullptr;
+  std::string effective_pointer;  ///< JSON pointer of this value in *effective
+};
+
 /// Reads one JSON object. Each accessor marks its key used; finish() rejects the rest.
 class ObjectReader {
  public:
@@ -73,6 +110,9 @@ class ObjectReader {
                                    std::string fallback);
   [[nodiscard]] ObjectReader object(std::string_view key);
   [[nodiscard]] std::optional<ObjectReader> optional_object(std::string_view key);
+  /// An optional section whose absence means its defaults: absent, a reader of an empty
+  /// object (so the defaults are documented and written out all the same).
+  [[nodiscard]] ObjectReader object_or_empty(std::string_view key);
   /// A section written inline or as the path of a JSON file (resolve_repo_path) holding it;
   /// with wrapper non-empty the file is {"description", wrapper: {...}} and the section is
   /// its wrapper member. The reader keeps the file it loaded alive.
@@ -90,6 +130,14 @@ class ObjectReader {
   /// The dotted path of key from the document's root ("loop.stuck_samples").
   [[nodiscard]] std::string dotted(std::string_view key) const;
 
+  /// Documents the keys read from here on under section name (docs/config.md), their paths
+  /// starting again at this object (a section the daemon config and a scenario share, a
+  /// file's root).
+  void schema_section(std::string name);
+  /// Writes every value read from here on, fallbacks included, into out at this object's
+  /// place: the effective document (`ambd config --effective`).
+  void record_effective(nlohmann::ordered_json& out);
+
   /// Throws ConfigError "file:line: /pointer/key: rule".
   [[noreturn]] void fail(std::string_view key, std::string_view rule) const;
   [[noreturn]] void fail_here(std::string_view rule) const;
@@ -101,6 +149,16 @@ class ObjectReader {
  private:
   const nlohmann::json& require(std::string_view key);
   [[nodiscard]] std::string child_pointer(std::string_view key) const;
+  [[nodiscard]] ReadTrace child_trace(std::string_view key) const;
+  [[nodiscard]] ObjectReader child(const nlohmann::json& value, std::string_view key) const;
+  // Records key in the schema (type empty: only asked whether it is there) and, with a
+  // value, in the effective document.
+  void note(std::string_view key, std::string_view type, const std::string& rule,
+            const std::optional<std::string>& fallback, bool optional) const;
+  void put(std::string_view key, nlohmann::ordered_json value) const;
+
+  friend class ArrayReader;
+  ReadTrace trace_;
 
   std::shared_ptr<const JsonSource> owned_source_;  ///< a file object_or_file loaded
   const JsonSource* source_;
@@ -121,6 +179,11 @@ class ArrayReader {
   [[noreturn]] void fail_here(std::string_view rule) const;
 
  private:
+  friend class ObjectReader;
+  void note(std::string_view type, const std::string& rule) const;
+  void put(std::size_t index, nlohmann::ordered_json value) const;
+
+  ReadTrace trace_;
   const JsonSource* source_;
   const nlohmann::json* value_;
   std::string pointer_;

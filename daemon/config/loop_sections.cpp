@@ -12,32 +12,29 @@ double read_control_rate_hz(ObjectReader& root) {
 void read_limiter_and_sanity(ObjectReader& root, double amplifier_limit_A, double clearance_m,
                              daemon::LoopConfig& loop) {
   loop.limiter.current_limit_A = amplifier_limit_A;
-  if (auto lim = root.optional_object("limiter")) {
-    loop.limiter.current_limit_A =
-        lim->number("current_limit_A", loop.limiter.current_limit_A, kPositive);
-    loop.limiter.slew_A_per_s = lim->number("slew_A_per_s", loop.limiter.slew_A_per_s, kPositive);
-    lim->finish();
-  }
+  ObjectReader lim = root.object_or_empty("limiter");
+  loop.limiter.current_limit_A =
+      lim.number("current_limit_A", loop.limiter.current_limit_A, kPositive);
+  loop.limiter.slew_A_per_s = lim.number("slew_A_per_s", loop.limiter.slew_A_per_s, kPositive);
+  lim.finish();
   loop.sanity.max_displacement_m = 4.0 * clearance_m;
-  if (auto san = root.optional_object("sanity")) {
-    loop.sanity.max_displacement_m =
-        san->number("max_displacement_m", loop.sanity.max_displacement_m, kPositive);
-    loop.sanity.stuck_samples = static_cast<std::uint32_t>(
-        san->integer("stuck_samples", loop.sanity.stuck_samples, 0, 1000000));
-    san->finish();
-  }
+  ObjectReader san = root.object_or_empty("sanity");
+  loop.sanity.max_displacement_m =
+      san.number("max_displacement_m", loop.sanity.max_displacement_m, kPositive);
+  loop.sanity.stuck_samples = static_cast<std::uint32_t>(
+      san.integer("stuck_samples", loop.sanity.stuck_samples, 0, 1000000));
+  san.finish();
 }
 
 FaultInjection read_fault_injection(ObjectReader& root, const plant::Plant& plant, double end_s) {
   FaultInjection out;
-  if (auto fi = root.optional_object("fault_injection")) {
-    out.enabled = fi->boolean("enabled", false);
-    if (fi->has("faults")) {
-      out.faults = read_faults(fi->array("faults"), plant.axis_names(), end_s,
-                               dynamic_cast<const plant::UnbalanceStep*>(&plant) != nullptr);
-    }
-    fi->finish();
+  ObjectReader fi = root.object_or_empty("fault_injection");
+  out.enabled = fi.boolean("enabled", false);
+  if (fi.has("faults")) {
+    out.faults = read_faults(fi.array("faults"), plant.axis_names(), end_s,
+                             dynamic_cast<const plant::UnbalanceStep*>(&plant) != nullptr);
   }
+  fi.finish();
   return out;
 }
 

@@ -40,6 +40,7 @@ std::vector<config::TimedCommand> load_operator_script(
     const control::CompensationControl* compensation) {
   const config::JsonSource src = config::load_json_file(resolve_repo_path(path));
   config::ObjectReader root(src, src.root, "");
+  root.schema_section("operator script");
   (void)root.string("description", "");
   auto list = root.array("commands");
   std::vector<config::TimedCommand> commands;

@@ -76,21 +76,24 @@ struct Placement {
 
 Placement read_initial(ObjectReader& plant_section, bool with_slopes) {
   Placement p;
-  auto init = plant_section.optional_object("initial");
-  if (!init) return p;
-  const bool placed = init->has("x_m") || init->has("y_m") ||
-                      (with_slopes && (init->has("slope_x_rad") || init->has("slope_y_rad")));
-  p.on_touchdown = init->boolean("on_touchdown", !placed);
+  ObjectReader init = plant_section.object_or_empty("initial");
+  const bool placed = init.has("x_m") || init.has("y_m") ||
+                      (with_slopes && (init.has("slope_x_rad") || init.has("slope_y_rad")));
+  p.on_touchdown = init.boolean("on_touchdown", !placed);
   if (p.on_touchdown && placed) {
-    init->fail("on_touchdown", "is true: leave out the position keys, or set it to false");
+    init.fail("on_touchdown", "is true: leave out the position keys, or set it to false");
   }
-  p.x_m = init->number("x_m", 0.0);
-  p.y_m = init->number("y_m", 0.0);
-  if (with_slopes) {
-    p.slope_x_rad = init->number("slope_x_rad", 0.0);
-    p.slope_y_rad = init->number("slope_y_rad", 0.0);
+  // On the ring the position keys are absent (above): not read, so that a config written
+  // with every default (ambd config --effective) loads again.
+  if (!p.on_touchdown) {
+    p.x_m = init.number("x_m", 0.0);
+    p.y_m = init.number("y_m", 0.0);
+    if (with_slopes) {
+      p.slope_x_rad = init.number("slope_x_rad", 0.0);
+      p.slope_y_rad = init.number("slope_y_rad", 0.0);
+    }
   }
-  init->finish();
+  init.finish();
   return p;
 }
 
@@ -156,6 +159,34 @@ auto construct(ObjectReader& plant_section, MakePlant&& make) {
   }
 }
 
+// What every model's parameters take alike: the touchdown ring, the unbalance, the runout, the
+// noise and the sub-steps.
+template <class Params>
+void read_common(Params& p, const PlantParamSet& s, ObjectReader& plant_section,
+                 double control_period_s) {
+  p.touchdown = touchdown_of(s);
+  p.unbalance_eccentricity_m = s.at("eccentricity_m");
+  p.unbalance_phase_rad = s.at("unbalance_phase_deg") * kDegToRad;
+  p.runout = s.runout;
+  p.noise = noise_of(s);
+  p.sub_steps = read_sub_steps(plant_section, control_period_s);
+}
+
+// Models A and B: one bearing plane, the rotor on its ring or placed at (x, y) inside it.
+template <class PlanarPlant, class Params>
+std::unique_ptr<plant::Plant> build_planar(ObjectReader& plant_section, const Params& p,
+                                           std::uint64_t seed) {
+  const Placement at = read_initial(plant_section, false);
+  if (!at.on_touchdown && std::hypot(at.x_m, at.y_m) > p.touchdown.clearance_m) {
+    plant_section.fail("initial", "the rotor must start within the touchdown clearance (" +
+                                      config::format_number(p.touchdown.clearance_m) + " m)");
+  }
+  plant_section.finish();
+  auto plant = construct(plant_section, [&] { return std::make_unique<PlanarPlant>(p, seed); });
+  if (!at.on_touchdown) plant->place_rotor(at.x_m, at.y_m);
+  return plant;
+}
+
 std::unique_ptr<plant::Plant> make_model_a(ObjectReader& plant_section, ObjectReader* disturbances,
                                            std::uint64_t seed, double control_period_s) {
   const PlantParamSet s =
@@ -166,23 +197,9 @@ std::unique_ptr<plant::Plant> make_model_a(ObjectReader& plant_section, ObjectRe
   p.k_i_N_A = s.at("k_i");
   p.gravity_m_s2 = s.at("g");
   p.amplifier = amplifier_of(s);
-  p.touchdown = touchdown_of(s);
-  p.unbalance_eccentricity_m = s.at("eccentricity_m");
-  p.unbalance_phase_rad = s.at("unbalance_phase_deg") * kDegToRad;
-  p.runout = s.runout;
-  p.noise = noise_of(s);
-  p.sub_steps = read_sub_steps(plant_section, control_period_s);
+  read_common(p, s, plant_section, control_period_s);
   p.integration = read_integration(plant_section);
-  const Placement at = read_initial(plant_section, false);
-  if (!at.on_touchdown && std::hypot(at.x_m, at.y_m) > p.touchdown.clearance_m) {
-    plant_section.fail("initial", "the rotor must start within the touchdown clearance (" +
-                                      config::format_number(p.touchdown.clearance_m) + " m)");
-  }
-  plant_section.finish();
-  auto plant =
-      construct(plant_section, [&] { return std::make_unique<plant::PointMassPlant>(p, seed); });
-  if (!at.on_touchdown) plant->place_rotor(at.x_m, at.y_m);
-  return plant;
+  return build_planar<plant::PointMassPlant>(plant_section, p, seed);
 }
 
 // Model B: paper B's nonlinear PM-biased hybrid bearing. Its amplifier lag is not a parameter:
@@ -195,22 +212,8 @@ std::unique_ptr<plant::Plant> make_model_b(ObjectReader& plant_section, ObjectRe
   plant::ModelBParams p;
   p.bearing = hybrid_bearing_params(s);
   p.current_limit_A = s.at("current_limit");
-  p.touchdown = touchdown_of(s);
-  p.unbalance_eccentricity_m = s.at("eccentricity_m");
-  p.unbalance_phase_rad = s.at("unbalance_phase_deg") * kDegToRad;
-  p.runout = s.runout;
-  p.noise = noise_of(s);
-  p.sub_steps = read_sub_steps(plant_section, control_period_s);
-  const Placement at = read_initial(plant_section, false);
-  if (!at.on_touchdown && std::hypot(at.x_m, at.y_m) > p.touchdown.clearance_m) {
-    plant_section.fail("initial", "the rotor must start within the touchdown clearance (" +
-                                      config::format_number(p.touchdown.clearance_m) + " m)");
-  }
-  plant_section.finish();
-  auto plant =
-      construct(plant_section, [&] { return std::make_unique<plant::ModelBPlant>(p, seed); });
-  if (!at.on_touchdown) plant->place_rotor(at.x_m, at.y_m);
-  return plant;
+  read_common(p, s, plant_section, control_period_s);
+  return build_planar<plant::ModelBPlant>(plant_section, p, seed);
 }
 
 std::unique_ptr<plant::Plant> make_model_c(ObjectReader& plant_section, ObjectReader* disturbances,
@@ -228,14 +231,9 @@ std::unique_ptr<plant::Plant> make_model_c(ObjectReader& plant_section, ObjectRe
   p.bearings[1] = {s.at("k_x_B"), s.at("k_i_B")};
   p.gravity_m_s2 = s.at("g");
   p.amplifier = amplifier_of(s);
-  p.touchdown = touchdown_of(s);
-  p.unbalance_eccentricity_m = s.at("eccentricity_m");
-  p.unbalance_phase_rad = s.at("unbalance_phase_deg") * kDegToRad;
   p.couple_eccentricity_m = s.at("couple_eccentricity_m");
   p.couple_phase_rad = s.at("couple_phase_deg") * kDegToRad;
-  p.runout = s.runout;
-  p.noise = noise_of(s);
-  p.sub_steps = read_sub_steps(plant_section, control_period_s);
+  read_common(p, s, plant_section, control_period_s);
   p.integration = read_integration(plant_section);
   const Placement at = read_initial(plant_section, true);
   if (!at.on_touchdown) {
@@ -336,6 +334,7 @@ double plant_param(const nlohmann::json& plant_section, const std::string& key) 
 std::unique_ptr<plant::Plant> make_plant(ObjectReader& plant_section,
                                          ObjectReader* disturbances_section, std::uint64_t seed,
                                          double control_period_s) {
+  plant_section.schema_section("plant");
   if (!(control_period_s > 0.0) || !std::isfinite(control_period_s)) {
     plant_section.fail_here("the control period must be positive, got " +
                             config::format_number(control_period_s) + " s");

@@ -22,8 +22,7 @@ void override_with(std::string& dir, const std::string& cli, const char* env) {
 
 RecordsConfig read_records_config(config::ObjectReader& root) {
   RecordsConfig c;
-  auto section = root.optional_object("records");
-  if (!section) return c;
+  std::optional<config::ObjectReader> section = root.object_or_empty("records");
   c.log_dir = section->string("log_dir", c.log_dir);
   if (c.log_dir.empty()) section->fail("log_dir", "must not be empty");
   c.state_dir = section->string("state_dir", c.state_dir);

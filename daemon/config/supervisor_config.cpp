@@ -55,10 +55,9 @@ std::vector<supervisor::SchedulePoint> read_schedule_value(ObjectReader& comp) {
 
 void read_compensation(ObjectReader& r, SupervisorConfig& c) {
   auto& k = c.compensation;
-  if (auto parts = r.optional_object("parts")) {
-    k.parts = read_parts(*parts, k.parts);
-    parts->finish();
-  }
+  ObjectReader parts = r.object_or_empty("parts");
+  k.parts = read_parts(parts, k.parts);
+  parts.finish();
   k.fade_s = r.number("fade_s", k.fade_s, Range{0.0, 0.015});
   k.speed_loss_dwell_s = r.number("speed_loss_dwell_s", k.speed_loss_dwell_s, kDwell);
   if (r.has("theta_schedule")) k.theta_schedule = read_schedule_value(r);
@@ -85,10 +84,9 @@ void read_speed(ObjectReader& r, SupervisorConfig& c) {
 // Reads an optional sub-object with fn, rejecting its unknown keys.
 template <class Fn>
 void optional_section(ObjectReader& parent, std::string_view key, SupervisorConfig& c, Fn fn) {
-  if (auto r = parent.optional_object(key)) {
-    fn(*r, c);
-    r->finish();
-  }
+  ObjectReader r = parent.object_or_empty(key);
+  fn(r, c);
+  r.finish();
 }
 
 // The analysis a generated schedule records per point (ambd analyze --theta-schedule,
@@ -144,6 +142,7 @@ std::vector<supervisor::SchedulePoint> read_theta_schedule(const ArrayReader& po
 
 supervisor::SupervisorConfig read_supervisor_config(ObjectReader& section, std::size_t axes,
                                                     double min_clearance_m) {
+  section.schema_section("supervisor");
   SupervisorConfig c;
   c.axes = axes;
   (void)section.string("description", "");
@@ -167,26 +166,13 @@ supervisor::SupervisorConfig read_supervisor_config(ObjectReader& section, std::
 
 supervisor::SupervisorConfig read_supervisor_value(ObjectReader& root, std::size_t axes,
                                                    double clearance_m) {
-  if (!root.has("supervisor")) {
-    supervisor::SupervisorConfig c;
-    c.axes = axes;
-    c.min_clearance_m = clearance_m;
-    return c;
-  }
-  const nlohmann::json& value = root.raw("supervisor");
-  if (value.is_string()) {
-    // A file like config/supervisor/supervisor.json: {"description", "supervisor": {...}}.
-    const JsonSource src = load_json_file(daemon::resolve_repo_path(value.get<std::string>()));
-    ObjectReader file(src, src.root, "");
-    (void)file.string("description", "");
-    ObjectReader section = file.object("supervisor");
-    auto c = read_supervisor_config(section, axes, clearance_m);
-    file.finish();
-    return c;
-  }
-  if (!value.is_object()) root.fail("supervisor", "must be an object or the path of a file");
-  ObjectReader section(root.source(), value, "/supervisor");
-  return read_supervisor_config(section, axes, clearance_m);
+  // Absent: the defaults. A file is like config/supervisor/supervisor.json:
+  // {"description", "supervisor": {...}}.
+  ObjectReader section = root.has("supervisor") ? root.object_or_file("supervisor", "supervisor")
+                                                : root.object_or_empty("supervisor");
+  auto c = read_supervisor_config(section, axes, clearance_m);
+  section.finish();
+  return c;
 }
 
 }  // namespace ambd::config

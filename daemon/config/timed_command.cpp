@@ -20,6 +20,7 @@ std::size_t axis_index(ObjectReader& r, const plant::Plant& plant) {
 
 TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s,
                           const control::CompensationControl* compensation, bool supervised) {
+  r.schema_section("command");
   TimedCommand c;
   c.t_s = r.number("t_s", config::Range{0.0, duration_s});
   c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine",

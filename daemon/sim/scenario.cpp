@@ -56,6 +56,7 @@ double Scenario::speed_hz_at(double t_s) const noexcept {
 Scenario load_scenario(const std::string& path) {
   const config::JsonSource src = config::load_json_file(daemon::resolve_repo_path(path));
   ObjectReader root(src, src.root, "");
+  root.schema_section("scenario");
   Scenario s;
   s.path = path;
   s.name = root.string("name");
@@ -109,11 +110,10 @@ Scenario load_scenario(const std::string& path) {
     config::read_limiter_and_sanity(
         root, daemon::plant_param(plant_section.value(), "current_limit"), clearance_m, setup.loop);
     setup.motor_accel_hz_per_s = setup.config.speed.max_accel_hz_per_s;
-    if (auto rig = root.optional_object("sim_rig")) {
-      setup.motor_accel_hz_per_s =
-          rig->number("motor_accel_hz_per_s", setup.motor_accel_hz_per_s, kNonNegative);
-      rig->finish();
-    }
+    ObjectReader rig = root.object_or_empty("sim_rig");
+    setup.motor_accel_hz_per_s =
+        rig.number("motor_accel_hz_per_s", setup.motor_accel_hz_per_s, kNonNegative);
+    rig.finish();
     s.supervised = std::move(setup);
   } else {
     for (const char* key : {"limiter", "sanity", "sim_rig"}) {
