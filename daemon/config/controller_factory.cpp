@@ -265,6 +265,7 @@ std::unique_ptr<control::Controller> make_decoupled_lqr(ObjectReader& section,
 
 std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std::size_t axes,
                                                      double control_period_s) {
+  section.schema_section("controller");
   skip_documentation(section);
   const std::string kind =
       section.choice("kind", {"pid", "compound", "decoupled_lqr", "generalized_notch"});
@@ -278,6 +279,14 @@ std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std:
   }
   auto controller = std::make_unique<control::PidController>(axes, gains, control_period_s);
   (void)controller->set_bias(read_bias(section, axes));
+  return controller;
+}
+
+std::unique_ptr<control::Controller> read_controller_value(ObjectReader& root, std::size_t axes,
+                                                           double control_period_s) {
+  ObjectReader section = root.object_or_file("controller");
+  auto controller = make_controller(section, axes, control_period_s);
+  section.finish();
   return controller;
 }
 
