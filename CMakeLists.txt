@@ -72,14 +72,7 @@ ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim PRIVATE PkgConfig::LIBSYSTEMD)
 add_executable(ambd daemon/main.cpp)
 target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)
 
-# `cmake --install build/release` (prefix /usr/local, which config/ambd.service assumes): the
-# binary, the shipped configs the service starts with, the unit and its sysusers.d entry.
-# Creating the user and enabling the unit are left to the operator (docs/daemon.md, "Install").
-install(TARGETS ambd RUNTIME DESTINATION bin)
-install(DIRECTORY config/ DESTINATION share/ambd/config FILES_MATCHING PATTERN "*.json")
-install(FILES config/ambd.service DESTINATION lib/systemd/system)
-install(FILES config/ambd-sysusers.conf DESTINATION lib/sysusers.d RENAME ambd.conf)
-install(FILES docs/daemon.md DESTINATION share/doc/ambd)
+include(packaging/package.cmake)
 
 if(AMBD_BUILD_TESTS)
   enable_testing()

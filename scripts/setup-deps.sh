@@ -13,6 +13,8 @@ packages=(
   libsystemd-dev       # sd_notify: READY/STATUS/WATCHDOG to systemd
   systemd              # systemd-analyze: the test that verifies config/ambd.service
   rt-tests             # cyclictest: tests/bench/latency_vs_cyclictest.sh
+  dpkg-dev file        # cpack -G DEB: dpkg-shlibdeps computes the package's dependencies
+  lintian              # tests/package/check_deb.sh: the .deb against Debian policy
 )
 
 missing=()
