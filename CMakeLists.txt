@@ -62,7 +62,6 @@ ambd_room(ambd_rt DIRS daemon/rt PUBLIC ambd_controllers ambd_supervisor ambd_ri
 # daemon/config, daemon/records, daemon/sim: off the RT thread (JSON, files, the simulator).
 ambd_room(ambd_config DIRS daemon/config
           PUBLIC ambd_rt ambd_design nlohmann_json::nlohmann_json)
-target_compile_definitions(ambd_config PUBLIC AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 ambd_room(ambd_records DIRS daemon/records PUBLIC ambd_config)
 ambd_room(ambd_sim DIRS daemon/sim PUBLIC ambd_config ambd_records)
 

@@ -19,10 +19,9 @@
 #include "control/controllers/compensation_control.hpp"
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/operator_script.hpp"
-#include "daemon/config/plant_params.hpp"
 #include "daemon/records/records.hpp"
-#include "daemon/rt/rt_loop.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/rt_loop.hpp"
 #include "daemon/systemd_notify.hpp"
 #include "supervisor/supervisor.hpp"
 
@@ -123,8 +122,8 @@ bool coils_off_and_settled(const LoopStatus& s) {
 }  // namespace
 
 int run_daemon(const RunOptions& options) {
-  const std::string path = resolve_repo_path(
-      options.config_path.empty() ? std::string(kDefaultConfigFile) : options.config_path);
+  const std::string path =
+      options.config_path.empty() ? std::string(kDefaultConfigFile) : options.config_path;
   DaemonConfig cfg = load_daemon_config(path);  // ConfigError: nothing energised yet
   const std::optional<double> duration_s = options.duration_s ? options.duration_s : cfg.duration_s;
   log(kInfo, "config " + path + ": sim rig, " + std::to_string(cfg.plant->axes()) + " axes, " +
@@ -145,9 +144,9 @@ int run_daemon(const RunOptions& options) {
           : load_operator_script(
                 options.script_path, *cfg.plant,
                 dynamic_cast<const control::CompensationControl*>(cfg.controller.get()));
-  const bool script_levitates =
-      std::any_of(script.begin(), script.end(),
-                  [](const config::TimedCommand& c) { return c.kind == config::CommandKind::kLevitate; });
+  const bool script_levitates = std::any_of(
+      script.begin(), script.end(),
+      [](const config::TimedCommand& c) { return c.kind == config::CommandKind::kLevitate; });
   std::size_t next_script_command = 0;
 
   // The rotor's calibrated runout, if it was calibrated before (a corrupt or mismatched file

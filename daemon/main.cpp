@@ -8,11 +8,10 @@
 #include <CLI/CLI.hpp>
 
 #include "daemon/config/daemon_config.hpp"
+#include "daemon/config/json_reader.hpp"
 #include "daemon/daemon_run.hpp"
 #include "daemon/sim/harmonic_analysis.hpp"
-#include "daemon/config/json_reader.hpp"
 #include "daemon/sim/loop_design.hpp"
-#include "daemon/config/plant_params.hpp"
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/simulator.hpp"
 
@@ -101,9 +100,8 @@ int analyze_harmonic(const std::string& scenario_path, double speed_hz, const Ha
 }
 
 int check_config(const std::string& path) {
-  const std::string resolved = ambd::daemon::resolve_repo_path(path);
-  const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(resolved);
-  std::cerr << "<6>ambd: " << resolved << ": ok (" << c.plant->axes() << " axes, " << c.loop.rate_hz
+  const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(path);
+  std::cerr << "<6>ambd: " << path << ": ok (" << c.plant->axes() << " axes, " << c.loop.rate_hz
             << " Hz)\n";
   return 0;
 }

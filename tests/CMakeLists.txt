@@ -1,17 +1,24 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The source tree's path for the tests that read shipped configs and docs (tests/repo_path.hpp);
+# a definition of the test targets only, never of the daemon's.
+add_library(ambd_test_source_tree INTERFACE)
+target_compile_definitions(ambd_test_source_tree INTERFACE AMBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # Unit tests: one executable for the whole directory, each test registered with CTest.
 file(GLOB AMBD_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(ambd_unit_tests ${AMBD_UNIT_TESTS})
-target_link_libraries(ambd_unit_tests PRIVATE ambd_daemon ambd_warnings GTest::gtest_main)
+target_link_libraries(ambd_unit_tests PRIVATE ambd_daemon ambd_warnings ambd_test_source_tree
+                                              GTest::gtest_main)
 gtest_discover_tests(ambd_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Integration tests: drive the real `ambd` binary and the simulator end to end.
 file(GLOB AMBD_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
 if(AMBD_INTEGRATION_TESTS)
   add_executable(ambd_integration_tests ${AMBD_INTEGRATION_TESTS})
-  target_link_libraries(ambd_integration_tests PRIVATE ambd_daemon ambd_warnings GTest::gtest_main)
+  target_link_libraries(ambd_integration_tests PRIVATE ambd_daemon ambd_warnings
+                                                       ambd_test_source_tree GTest::gtest_main)
   target_compile_definitions(ambd_integration_tests PRIVATE AMBD_BINARY="$<TARGET_FILE:ambd>")
   add_dependencies(ambd_integration_tests ambd)
   gtest_discover_tests(ambd_integration_tests DISCOVERY_TIMEOUT 60)
@@ -33,3 +40,10 @@ add_test(NAME no_merge_markers
 # The layout's dependency rule on every #include (docs/architecture.md).
 add_test(NAME include_rules
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/include_rules.sh ${PROJECT_SOURCE_DIR})
+
+# The Debian package (packaging/package.cmake): cpack, dpkg-deb, lintian, and the installed
+# binary on the installed configs from another working directory (tests/package/check_deb.sh).
+add_test(NAME package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_deb.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+set_tests_properties(package PROPERTIES LABELS package TIMEOUT 300)

@@ -68,7 +68,11 @@ class Runner:
     def run(self, scenario, controller, overrides=None, noise=True, commands=True):
         with open(os.path.join(REPO, scenario)) as f:
             s = json.load(f)
-        s["controller"] = controller
+        # The copy lives in workdir: the files it names must be absolute (a relative path in a
+        # scenario resolves against the scenario's own folder).
+        folder = os.path.dirname(os.path.join(REPO, scenario))
+        s["plant"]["params"] = os.path.join(folder, s["plant"]["params"])
+        s["controller"] = os.path.join(REPO, controller)
         if overrides:
             s["plant"]["overrides"] = overrides
         if not noise:

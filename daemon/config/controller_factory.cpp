@@ -224,7 +224,7 @@ std::unique_ptr<control::Controller> make_decoupled_lqr(ObjectReader& section,
   const control::AxisArray bias = read_bias(section, axes);
   auto d = section.object("decoupled_lqr");
   const std::vector<daemon::ParamSpec> specs = daemon::model_b_param_specs();
-  const std::string path = daemon::resolve_repo_path(d.string("plant_params"));
+  const std::string path = daemon::resolve_config_path(d.source(), d.string("plant_params"));
   daemon::PlantParamSet nominal = daemon::load_plant_params(path, "B", specs, true);
   if (auto overrides = d.optional_object("overrides")) {
     daemon::apply_overrides(*overrides, specs, nominal);

@@ -21,7 +21,7 @@ std::unique_ptr<control::Controller> read_controller(ObjectReader& root, std::si
   const nlohmann::json& value = root.raw("controller");
   if (value.is_string()) {
     const config::JsonSource src =
-        config::load_json_file(resolve_repo_path(value.get<std::string>()));
+        config::load_json_file(resolve_config_path(root.source(), value.get<std::string>()));
     ObjectReader c(src, src.root, "");
     auto controller = config::make_controller(c, axes, period_s);
     c.finish();
@@ -59,9 +59,8 @@ DaemonConfig load_daemon_config(const std::string& path) {
 
   ObjectReader plant_section = root.object("plant");
   c.plant = make_plant(plant_section, nullptr, c.seed, period_s);
-  const nlohmann::json& plant_json = plant_section.value();
-  const double clearance_m = plant_param(plant_json, "clearance");
-  const double amplifier_limit_A = plant_param(plant_json, "current_limit");
+  const double clearance_m = plant_param(plant_section, "clearance");
+  const double amplifier_limit_A = plant_param(plant_section, "current_limit");
 
   c.controller = read_controller(root, c.plant->axes(), period_s);
   c.supervisor = config::read_supervisor_value(root, c.plant->axes(), clearance_m);

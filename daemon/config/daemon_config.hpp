@@ -11,14 +11,15 @@
 
 #include "control/controllers/controller.hpp"
 #include "control/plant/plant.hpp"
-#include "daemon/rig/fault_spec.hpp"
 #include "daemon/config/records_config.hpp"
+#include "daemon/rig/fault_spec.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "supervisor/config.hpp"
 
 namespace ambd::daemon {
 
-/// The default config path (relative to the repository root or the working directory).
+/// The default config path, relative to the working directory (the repository root in a
+/// checkout; the package's unit passes --config /etc/ambd/ambd.json).
 inline constexpr const char* kDefaultConfigFile = "config/ambd.json";
 
 struct DaemonConfig {

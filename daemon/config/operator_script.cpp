@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
 
 namespace ambd::daemon {
 
@@ -38,7 +37,7 @@ std::optional<supervisor::OperatorCommand> operator_command(const config::TimedC
 std::vector<config::TimedCommand> load_operator_script(
     const std::string& path, const plant::Plant& plant,
     const control::CompensationControl* compensation) {
-  const config::JsonSource src = config::load_json_file(resolve_repo_path(path));
+  const config::JsonSource src = config::load_json_file(path);
   config::ObjectReader root(src, src.root, "");
   (void)root.string("description", "");
   auto list = root.array("commands");

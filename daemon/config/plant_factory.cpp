@@ -99,7 +99,7 @@ Placement read_initial(ObjectReader& plant_section, bool with_slopes) {
 PlantParamSet read_params(ObjectReader& plant_section, ObjectReader* disturbances, char model,
                           const std::vector<ParamSpec>& specs, bool with_couple) {
   const std::string path =
-      resolve_repo_path(plant_section.string("params", default_params_file(model)));
+      resolve_config_path(plant_section.source(), plant_section.string("params"));
   PlantParamSet set = load_plant_params(path, std::string(1, model), specs, true);
   if (auto overrides = plant_section.optional_object("overrides")) {
     apply_overrides(*overrides, specs, set);
@@ -308,28 +308,13 @@ plant::HybridBearingParams hybrid_bearing_params(const PlantParamSet& s) {
   return b;
 }
 
-const char* default_params_file(char model) noexcept {
-  switch (model) {
-    case 'A':
-      return "config/plants/paper_a.json";
-    case 'B':
-      return "config/plants/paper_b.json";
-    case 'C':
-      return "config/plants/paper_a_rotor.json";
-    default:
-      return "";
+double plant_param(const ObjectReader& plant_section, const std::string& key) {
+  const nlohmann::json& section = plant_section.value();
+  if (section.contains("overrides") && section["overrides"].contains(key)) {
+    return section["overrides"][key].get<double>();
   }
-}
-
-double plant_param(const nlohmann::json& plant_section, const std::string& key) {
-  if (plant_section.contains("overrides") && plant_section["overrides"].contains(key)) {
-    return plant_section["overrides"][key].get<double>();
-  }
-  const std::string model = plant_section.at("model").get<std::string>();
-  const std::string path = resolve_repo_path(plant_section.contains("params")
-                                                 ? plant_section["params"].get<std::string>()
-                                                 : std::string(default_params_file(model.at(0))));
-  const config::JsonSource src = config::load_json_file(path);
+  const config::JsonSource src = config::load_json_file(
+      resolve_config_path(plant_section.source(), section.at("params").get<std::string>()));
   return src.root.at("params").at(key).at("value").get<double>();
 }
 

@@ -17,8 +17,8 @@ namespace ambd::daemon {
 
 /// plant_section:
 ///   {"model": "A" | "B" | "C",
-///    "params": "config/plants/paper_a.json"   (optional; relative to the repo root or
-///                                               absolute; default per model),
+///    "params": "../plants/paper_a.json"       (required; absolute, or relative to the
+///                                               folder of the file it is written in),
 ///    "overrides": {"k_x": 2.24e6, ...}         (optional; keys of the params file, numbers
 ///                                               in the file's units),
 ///    "initial": {"on_touchdown": true} | {"x_m": .., "y_m": ..}   (optional; model C also
@@ -45,14 +45,11 @@ namespace ambd::daemon {
 /// parameter set.
 [[nodiscard]] plant::HybridBearingParams hybrid_bearing_params(const PlantParamSet& set);
 
-/// The parameter file a model uses when the plant section names none.
-[[nodiscard]] const char* default_params_file(char model) noexcept;
-
 /// A plant parameter the daemon and the supervised simulator need beyond the plant (the
 /// touchdown clearance for the supervisor's zones, the amplifier limit for the limiter): the
 /// params file's value, or the plant section's override of it. For a plant section
 /// make_plant() has already validated.
-[[nodiscard]] double plant_param(const nlohmann::json& plant_section, const std::string& key);
+[[nodiscard]] double plant_param(const config::ObjectReader& plant_section, const std::string& key);
 
 /// For analysis code: the plant's linearisation interface, or nullptr if it has none.
 [[nodiscard]] inline const plant::Linearisable* linearisable(const plant::Plant& p) noexcept {

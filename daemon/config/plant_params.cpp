@@ -14,9 +14,10 @@ double PlantParamSet::at(std::string_view key) const {
   return it->second;
 }
 
-std::string resolve_repo_path(const std::string& path) {
-  if (path.empty() || path.front() == '/' || std::filesystem::exists(path)) return path;
-  return std::string(AMBD_SOURCE_DIR) + "/" + path;
+std::string resolve_config_path(const config::JsonSource& from, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.empty() || p.is_absolute()) return path;
+  return (std::filesystem::path(from.name).parent_path() / p).string();
 }
 
 std::vector<plant::RunoutHarmonic> read_runout(const config::ArrayReader& list) {

@@ -32,9 +32,13 @@ struct PlantParamSet {
   [[nodiscard]] double at(std::string_view key) const;
 };
 
-/// A path as written in a config, scenario or on the command line: absolute, relative to the
-/// working directory if it exists there, else relative to the repository root (AMBD_SOURCE_DIR).
-[[nodiscard]] std::string resolve_repo_path(const std::string& path);
+/// A path written inside a config or scenario file (from): as written if absolute, else
+/// relative to the folder of that file (from.name), so that a config finds the files it names
+/// wherever it is installed and whatever the working directory. Text parsed from memory has
+/// no folder: its relative paths stay relative to the working directory. Paths given on the
+/// command line are used as given (relative to the working directory).
+[[nodiscard]] std::string resolve_config_path(const config::JsonSource& from,
+                                              const std::string& path);
 
 /// Loads {"model": model, "description": "...", "params": {key: {"value", "unit", "source"}}}.
 /// Every key of specs is required, with its exact unit and a non-empty source; with

@@ -43,7 +43,8 @@ void load_configured_runout_table(std::optional<ObjectReader>& runout,
     const nlohmann::json& value = runout->raw("table");
     // Inline, or the path of a stored per-rotor table.
     if (value.is_string()) {
-      const JsonSource src = load_json_file(daemon::resolve_repo_path(value.get<std::string>()));
+      const JsonSource src =
+          load_json_file(daemon::resolve_config_path(runout->source(), value.get<std::string>()));
       ObjectReader t(src, src.root, "");
       (void)controller.load_runout_table(read_runout_table(t, controller.runout_table()));
       t.finish();

@@ -41,7 +41,8 @@ supervisor::CompensationParts read_parts(ObjectReader& r, supervisor::Compensati
 
 std::vector<supervisor::SchedulePoint> read_schedule_value(ObjectReader& comp) {
   if (comp.value().at("theta_schedule").is_string()) {
-    const std::string path = daemon::resolve_repo_path(comp.string("theta_schedule"));
+    const std::string path =
+        daemon::resolve_config_path(comp.source(), comp.string("theta_schedule"));
     const JsonSource file = load_json_file(path);
     ObjectReader root(file, file.root, "");
     (void)root.string("description", "");
@@ -176,7 +177,8 @@ supervisor::SupervisorConfig read_supervisor_value(ObjectReader& root, std::size
   const nlohmann::json& value = root.raw("supervisor");
   if (value.is_string()) {
     // A file like config/supervisor/supervisor.json: {"description", "supervisor": {...}}.
-    const JsonSource src = load_json_file(daemon::resolve_repo_path(value.get<std::string>()));
+    const JsonSource src =
+        load_json_file(daemon::resolve_config_path(root.source(), value.get<std::string>()));
     ObjectReader file(src, src.root, "");
     (void)file.string("description", "");
     ObjectReader section = file.object("supervisor");

@@ -55,7 +55,7 @@ double Scenario::speed_hz_at(double t_s) const noexcept {
 }
 
 Scenario load_scenario(const std::string& path) {
-  const config::JsonSource src = config::load_json_file(daemon::resolve_repo_path(path));
+  const config::JsonSource src = config::load_json_file(path);
   ObjectReader root(src, src.root, "");
   Scenario s;
   s.path = path;
@@ -75,8 +75,8 @@ Scenario load_scenario(const std::string& path) {
   // The controller is inline, or a path to a controller file of the same schema.
   const nlohmann::json& controller_value = root.raw("controller");
   if (controller_value.is_string()) {
-    const config::JsonSource csrc =
-        config::load_json_file(daemon::resolve_repo_path(controller_value.get<std::string>()));
+    const config::JsonSource csrc = config::load_json_file(
+        daemon::resolve_config_path(src, controller_value.get<std::string>()));
     ObjectReader c(csrc, csrc.root, "");
     s.controller = config::make_controller(c, s.plant->axes(), s.control_period_s());
     c.finish();
@@ -109,7 +109,7 @@ Scenario load_scenario(const std::string& path) {
   }
 
   if (root.has("supervisor")) {
-    const double clearance_m = daemon::plant_param(plant_section.value(), "clearance");
+    const double clearance_m = daemon::plant_param(plant_section, "clearance");
     SupervisedSetup setup;
     setup.config = config::read_supervisor_value(root, s.plant->axes(), clearance_m);
     try {
@@ -118,8 +118,7 @@ Scenario load_scenario(const std::string& path) {
       root.fail("supervisor", e.what());
     }
     setup.loop.rate_hz = s.control_rate_hz;
-    setup.loop.limiter.current_limit_A =
-        daemon::plant_param(plant_section.value(), "current_limit");
+    setup.loop.limiter.current_limit_A = daemon::plant_param(plant_section, "current_limit");
     setup.loop.sanity.max_displacement_m = 4.0 * clearance_m;
     setup.motor_accel_hz_per_s = setup.config.speed.max_accel_hz_per_s;
     if (auto loop = root.optional_object("loop")) {
@@ -143,13 +142,14 @@ Scenario load_scenario(const std::string& path) {
   if (root.has("commands")) {
     auto commands = root.array("commands");
     for (std::size_t i = 0; i < commands.size(); ++i) {
-      s.commands.push_back(
-          config::read_command(commands.object(i), *s.plant, s.duration_s,
-                       dynamic_cast<const control::CompensationControl*>(s.controller.get()),
-                       s.supervised.has_value()));
+      s.commands.push_back(config::read_command(
+          commands.object(i), *s.plant, s.duration_s,
+          dynamic_cast<const control::CompensationControl*>(s.controller.get()),
+          s.supervised.has_value()));
     }
-    std::stable_sort(s.commands.begin(), s.commands.end(),
-                     [](const config::TimedCommand& a, const config::TimedCommand& b) { return a.t_s < b.t_s; });
+    std::stable_sort(
+        s.commands.begin(), s.commands.end(),
+        [](const config::TimedCommand& a, const config::TimedCommand& b) { return a.t_s < b.t_s; });
   }
 
   if (root.has("faults")) {

@@ -1,6 +1,6 @@
 file(GLOB AMBD_BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(AMBD_BENCH_SOURCES)
   add_executable(ambd_bench ${AMBD_BENCH_SOURCES})
-  target_link_libraries(ambd_bench PRIVATE ambd_daemon ambd_warnings benchmark::benchmark
-                                           benchmark::benchmark_main)
+  target_link_libraries(ambd_bench PRIVATE ambd_daemon ambd_warnings ambd_test_source_tree
+                                           benchmark::benchmark benchmark::benchmark_main)
 endif()

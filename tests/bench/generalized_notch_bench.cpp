@@ -14,7 +14,7 @@
 #include "control/controllers/generalized_notch_controller.hpp"
 #include "daemon/config/controller_factory.hpp"
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::control {
 namespace {
@@ -72,7 +72,7 @@ BENCHMARK(BM_GeneralizedNotchStep4Axes);
 
 void BM_GeneralizedNotchControllerStep4Axes(benchmark::State& state) {
   const config::JsonSource src = config::load_json_file(
-      daemon::resolve_repo_path("config/controllers/generalized_notch_paper_a_rotor.json"));
+      ambd::test::repo_path("config/controllers/generalized_notch_paper_a_rotor.json"));
   config::ObjectReader r(src, src.root, "");
   std::unique_ptr<Controller> base = config::make_controller(r, 4, kTs);
   auto* c = dynamic_cast<GeneralizedNotchController*>(base.get());

@@ -4,6 +4,7 @@
 
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/simulator.hpp"
+#include "tests/repo_path.hpp"
 
 namespace {
 
@@ -11,7 +12,7 @@ void BM_SimulateScenario(benchmark::State& state, const char* path) {
   double sim_s = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
-    ambd::sim::Scenario s = ambd::sim::load_scenario(path);
+    ambd::sim::Scenario s = ambd::sim::load_scenario(ambd::test::repo_path(path));
     state.ResumeTiming();
     const ambd::sim::SimulationResult r = ambd::sim::run_scenario(s);
     if (!r.ok) state.SkipWithError(r.reason.c_str());

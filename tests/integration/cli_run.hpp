@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/repo_path.hpp"
+
 namespace ambd::test {
 
 struct CliRun {
@@ -28,10 +30,6 @@ inline CliRun run_ambd(const std::string& args) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
-}
-
-inline std::string repo_path(const std::string& relative) {
-  return (std::filesystem::path(AMBD_SOURCE_DIR) / relative).string();
 }
 
 /// A file in this process's scratch directory (created on first use; per process, so that

@@ -102,7 +102,7 @@ TEST(CompoundCli, PidPlusRcRemovesHarmonicCurrentsButLeavesTheStiffnessForce) {
 }
 
 TEST(CompoundCli, WrongNotchPhaseFallsBackToPidAndStaysLevitated) {
-  nlohmann::json s = read_json(repo("config/scenarios/paper_a_compound_200hz.json"));
+  nlohmann::json s = ambd::test::read_shipped_json("config/scenarios/paper_a_compound_200hz.json");
   s["name"] = "wrong_theta";
   s["controller"] = repo("config/controllers/compound_paper_a.json");
   // The paper's theta convention taken as this notch's: -55 + 180 deg.
@@ -130,7 +130,7 @@ TEST(CompoundCli, WrongNotchPhaseFallsBackToPidAndStaysLevitated) {
 // slowly growing 1x mode at low speed (about 2.6 dB/s at 50 Hz with this controller). The RC's
 // own 1x forgetting (rc_forgetting_1x) is what keeps 50 Hz stable: the 1x force must not grow.
 TEST(CompoundCli, LowSpeedOneXModeDoesNotGrow) {
-  nlohmann::json s = read_json(repo("config/scenarios/paper_a_compound_200hz.json"));
+  nlohmann::json s = ambd::test::read_shipped_json("config/scenarios/paper_a_compound_200hz.json");
   s["name"] = "compound_50hz";
   s["controller"] = repo("config/controllers/compound_paper_a.json");
   s["speed_profile"] = {
@@ -154,7 +154,7 @@ TEST(CompoundCli, LowSpeedOneXModeDoesNotGrow) {
 }
 
 TEST(CompoundCli, CompensationCommandsNeedACompoundController) {
-  nlohmann::json s = read_json(repo("config/scenarios/paper_a_pid_200hz.json"));
+  nlohmann::json s = ambd::test::read_shipped_json("config/scenarios/paper_a_pid_200hz.json");
   s["commands"].push_back({{"t_s", 1.0}, {"command", "enable_compensation"}});
   const fs::path p = temp_path("pid_with_compensation.json");
   std::ofstream(p) << s.dump(2);

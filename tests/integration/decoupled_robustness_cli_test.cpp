@@ -33,8 +33,8 @@ double y_excursion_m(const nlohmann::json& report) {
 
 nlohmann::json simulate(const std::string& scenario, const std::string& controller,
                         const nlohmann::json& overrides, const std::string& tag) {
-  nlohmann::json s = read_json_file(repo_path(scenario));
-  s["controller"] = controller;
+  nlohmann::json s = read_shipped_json(scenario);
+  s["controller"] = repo_path(controller);
   if (!overrides.is_null()) s["plant"]["overrides"] = overrides;
   const auto in = scratch_path(kDir, tag + ".json");
   const auto out = scratch_path(kDir, tag + ".report.json");
@@ -49,7 +49,7 @@ nlohmann::json simulate(const std::string& scenario, const std::string& controll
 // k_x(0, 0) = (F G)^2 / (4 mu0 A X0) of the nominal file; the nominal k_pr is 0, so its +-10 %
 // is taken of this.
 nlohmann::json perturbation(int signs) {
-  const nlohmann::json p = read_json_file(repo_path("config/plants/paper_b.json")).at("params");
+  const nlohmann::json p = read_shipped_json("config/plants/paper_b.json").at("params");
   auto v = [&](const char* k) { return p.at(k).at("value").get<double>(); };
   const double f = v("H_c") * v("h_pm");
   const double g = v("mu0") * v("mu_r") * v("A_pm") / v("h_pm");
@@ -111,7 +111,7 @@ TEST(DecoupledRobustnessCli, ShippedDecoupledScenariosRun) {
 
 // The controller models the loop's computation delay; a scenario with another one is refused.
 TEST(DecoupledRobustnessCli, DelayMismatchIsRefused) {
-  nlohmann::json s = read_json_file(repo_path("config/scenarios/paper_b_decoupled_step_20um.json"));
+  nlohmann::json s = read_shipped_json("config/scenarios/paper_b_decoupled_step_20um.json");
   s["computation_delay_samples"] = 2;
   const auto in = scratch_path(kDir, "delay_mismatch.json");
   write_json_file(in, s);

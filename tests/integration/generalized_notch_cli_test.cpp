@@ -122,8 +122,7 @@ TEST(GeneralizedNotchCli, SpeedRampStaysThirtyDbBelowPidOnly) {
 // it: at 80 deg the 1x force still goes 40 dB down, at 100 deg the health limit trips and the
 // controller falls back to PID without a touchdown.
 TEST(GeneralizedNotchCli, PhaseErrorBelowNinetyDegConvergesAboveFallsBackToPid) {
-  nlohmann::json s =
-      ambd::test::read_json_file(ambd::test::repo_path("config/scenarios/paper_a_gnf_200hz.json"));
+  nlohmann::json s = ambd::test::read_shipped_json("config/scenarios/paper_a_gnf_200hz.json");
   s["controller"] = ambd::test::repo_path("config/controllers/generalized_notch_paper_a.json");
   for (const double theta_deg : {80.0, 100.0}) {
     SCOPED_TRACE(theta_deg);

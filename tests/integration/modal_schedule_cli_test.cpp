@@ -19,7 +19,7 @@ std::filesystem::path scratch(const std::string& name) {
 
 /// The supervised ramp's supervisor file with its schedule replaced.
 std::string supervisor_with(const json& schedule, const std::string& tag) {
-  json sup = read_json_file(repo_path("config/supervisor/supervisor_paper_a_compound_ramp.json"));
+  json sup = read_shipped_json("config/supervisor/supervisor_paper_a_compound_ramp.json");
   sup["supervisor"]["compensation"]["theta_schedule"] = schedule;
   const auto path = scratch(tag + "_supervisor.json");
   write_json_file(path, sup);
@@ -30,7 +30,7 @@ std::string supervisor_with(const json& schedule, const std::string& tag) {
 /// the given controller and supervisor.
 CliRun simulate(const std::string& model, const std::string& controller,
                 const std::string& supervisor, const std::string& tag) {
-  json s = read_json_file(repo_path("config/scenarios/paper_a_compound_ramp_scheduled.json"));
+  json s = read_shipped_json("config/scenarios/paper_a_compound_ramp_scheduled.json");
   s["plant"]["model"] = model;
   s["plant"]["params"] =
       repo_path(model == "C" ? "config/plants/paper_a_rotor.json" : "config/plants/paper_a.json");

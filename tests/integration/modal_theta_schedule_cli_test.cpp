@@ -52,8 +52,8 @@ TEST(ModalThetaScheduleCli, WritesBothModesKeysAndTheShippedPhasesAreStableAt200
   EXPECT_NE(r.output.find("conical mode:"), std::string::npos) << r.output;
   const nlohmann::json file = ambd::test::read_json_file(out);
   ASSERT_EQ(file.at("points").size(), 2u);
-  const nlohmann::json committed = ambd::test::read_json_file(
-      ambd::test::repo_path("config/supervisor/theta_schedule_model_c_compound.json"));
+  const nlohmann::json committed =
+      ambd::test::read_shipped_json("config/supervisor/theta_schedule_model_c_compound.json");
   for (const auto& p : file.at("points")) {
     SCOPED_TRACE(p.dump());
     for (const char* prefix : {"", "conical_"}) {
@@ -82,8 +82,8 @@ TEST(ModalThetaScheduleCli, WritesBothModesKeysAndTheShippedPhasesAreStableAt200
 // The committed schedule ends where the conical mode has no stable phase any more (the RC's 2x
 // tooth against the conical forward whirl, docs/stability.md): from 245 Hz up.
 TEST(ModalThetaScheduleCli, CommittedScheduleEndsWhereTheConicalModeHasNoStablePhase) {
-  const nlohmann::json committed = ambd::test::read_json_file(
-      ambd::test::repo_path("config/supervisor/theta_schedule_model_c_compound.json"));
+  const nlohmann::json committed =
+      ambd::test::read_shipped_json("config/supervisor/theta_schedule_model_c_compound.json");
   const auto& points = committed.at("points");
   ASSERT_FALSE(points.empty());
   EXPECT_DOUBLE_EQ(points.front().at("speed_hz").get<double>(), 10.0);
@@ -98,11 +98,11 @@ TEST(ModalThetaScheduleCli, CommittedScheduleEndsWhereTheConicalModeHasNoStableP
 }
 
 TEST(ModalThetaScheduleCli, RefusesOneNotchPerBearingPlaneOnFourAxes) {
-  nlohmann::json controller = ambd::test::read_json_file(
-      ambd::test::repo_path("config/controllers/compound_paper_a_rotor.json"));
+  nlohmann::json controller =
+      ambd::test::read_shipped_json("config/controllers/compound_paper_a_rotor.json");
   controller["notch"]["coordinates"] = "planes";
   controller["notch"].erase("conical_theta_deg");
-  nlohmann::json scenario = ambd::test::read_json_file(ambd::test::repo_path(kScenario));
+  nlohmann::json scenario = ambd::test::read_shipped_json(kScenario);
   const auto ctrl = ambd::test::scratch_path("ambd_modal_theta_schedule_cli_test", "planes_c.json");
   const auto scen = ambd::test::scratch_path("ambd_modal_theta_schedule_cli_test", "planes_s.json");
   ambd::test::write_json_file(ctrl, controller);

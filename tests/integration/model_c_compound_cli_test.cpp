@@ -33,11 +33,9 @@ fs::path temp_path(const std::string& name) {
 /// couple_eccentricity_m > 0, the plant parameters with that couple unbalance.
 nlohmann::json scenario(const std::string& integration, double couple_eccentricity_m,
                         const std::string& tag) {
-  nlohmann::json s = ambd::test::read_json_file(
-      ambd::test::repo_path("config/scenarios/model_c_compound_200hz.json"));
+  nlohmann::json s = ambd::test::read_shipped_json("config/scenarios/model_c_compound_200hz.json");
   s["name"] = tag;
-  s["controller"] = ambd::test::repo_path(s.at("controller").get<std::string>());
-  std::string params = ambd::test::repo_path(s.at("plant").at("params").get<std::string>());
+  std::string params = s.at("plant").at("params").get<std::string>();
   if (couple_eccentricity_m > 0.0) {
     nlohmann::json p = ambd::test::read_json_file(params);
     p["params"]["couple_eccentricity"]["value"] = couple_eccentricity_m;
@@ -179,12 +177,9 @@ TEST(ModelCCompoundCli, SetNotchThetaMovesTheConicalPhase) {
   EXPECT_TRUE(accepted);
   EXPECT_TRUE(fell_back);
 
-  nlohmann::json one_plane = ambd::test::read_json_file(
-      ambd::test::repo_path("config/scenarios/paper_a_compound_250hz.json"));
+  nlohmann::json one_plane =
+      ambd::test::read_shipped_json("config/scenarios/paper_a_compound_250hz.json");
   one_plane["name"] = "a_conical";
-  one_plane["controller"] = ambd::test::repo_path(one_plane.at("controller").get<std::string>());
-  one_plane["plant"]["params"] =
-      ambd::test::repo_path(one_plane.at("plant").at("params").get<std::string>());
   for (auto& c : one_plane["commands"]) {
     if (c.at("command") == "set_notch_theta") c["conical_theta_deg"] = 30;
   }

@@ -19,6 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using ambd::test::run_ambd;
 
+const std::string kConfig = ambd::test::repo_path("config/ambd.json");
+
 fs::path fresh_dir(const std::string& name) {
   return ambd::test::fresh_scratch_dir("ambd_records_cli", name);
 }
@@ -44,7 +46,7 @@ TEST(RecordsCli, TwoRunsCountTwoStartsAndAccumulateLevitatedTime) {
   const fs::path dir = fresh_dir("two_runs");
   const std::string dirs =
       " --state-dir " + (dir / "state").string() + " --log-dir " + (dir / "log").string();
-  const auto first = run_ambd("run --levitate --duration-s 1" + dirs);
+  const auto first = run_ambd("run --config " + kConfig + " --levitate --duration-s 1" + dirs);
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const nlohmann::json c1 = ambd::test::read_json_file(dir / "state" / "counters.json");
   EXPECT_EQ(c1["starts"], 1) << c1;
@@ -56,7 +58,7 @@ TEST(RecordsCli, TwoRunsCountTwoStartsAndAccumulateLevitatedTime) {
   EXPECT_GT(lev1_s, 0.7) << c1;
   EXPECT_LT(lev1_s, 2.0) << c1;
 
-  const auto second = run_ambd("run --levitate --duration-s 1" + dirs);
+  const auto second = run_ambd("run --config " + kConfig + " --levitate --duration-s 1" + dirs);
   ASSERT_EQ(second.exit_code, 0) << second.output;
   const nlohmann::json c2 = ambd::test::read_json_file(dir / "state" / "counters.json");
   EXPECT_EQ(c2["starts"], 2) << c2;
@@ -95,7 +97,7 @@ TEST(RecordsCli, SystemdDirectoryVariablesAreUsed) {
   const fs::path dir = fresh_dir("systemd_env");
   const std::string env = "LOGS_DIRECTORY=" + (dir / "logs").string() +
                           " STATE_DIRECTORY=" + (dir / "lib").string() + " ";
-  const std::string cmd = env + AMBD_BINARY + " run --duration-s 0.2 2>&1";
+  const std::string cmd = env + AMBD_BINARY + " run --config " + kConfig + " --duration-s 0.2 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_TRUE(fs::exists(dir / "logs" / "events.jsonl"));
   EXPECT_TRUE(fs::exists(dir / "lib" / "counters.json"));
@@ -105,7 +107,7 @@ TEST(RecordsCli, SystemdDirectoryVariablesAreUsed) {
 // the amplifier past its dwell, and the supervisor trips to landing.
 TEST(RecordsCli, TripInTheDaemonWritesTheCaptureTheEventLogNames) {
   const fs::path dir = fresh_dir("trip");
-  nlohmann::json cfg = ambd::test::read_json_file(ambd::test::repo_path("config/ambd.json"));
+  nlohmann::json cfg = ambd::test::read_shipped_json("config/ambd.json");
   cfg["limiter"]["current_limit_A"] = 0.2;
   cfg["records"] = {{"log_dir", (dir / "log").string()},
                     {"state_dir", (dir / "state").string()},
@@ -163,10 +165,10 @@ TEST(RecordsCli, TripInTheDaemonWritesTheCaptureTheEventLogNames) {
 // `ambd run --levitate` in the background, then the signals of script ($pid is the daemon);
 // returns the daemon's exit status as the shell saw it (128 + N for a signal N).
 int run_then(const fs::path& dir, const std::string& script) {
-  const std::string cmd =
-      std::string("sh -c '") + AMBD_BINARY + " run --levitate --duration-s 20 --state-dir " +
-      (dir / "state").string() + " --log-dir " + (dir / "log").string() + " > " +
-      (dir / "out.txt").string() + " 2>&1 & pid=$!; " + script + "; wait $pid'";
+  const std::string cmd = std::string("sh -c '") + AMBD_BINARY + " run --config " + kConfig +
+                          " --levitate --duration-s 20 --state-dir " + (dir / "state").string() +
+                          " --log-dir " + (dir / "log").string() + " > " +
+                          (dir / "out.txt").string() + " 2>&1 & pid=$!; " + script + "; wait $pid'";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -178,8 +180,8 @@ TEST(RecordsCli, KillNineInTheAirIsCountedAsATouchdownAtTheNextStart) {
   EXPECT_EQ(crashed["airborne"], true) << crashed;
   EXPECT_EQ(crashed["starts"], 1) << crashed;
 
-  const auto next = run_ambd("run --duration-s 0.2 --state-dir " + (dir / "state").string() +
-                             " --log-dir " + (dir / "log").string());
+  const auto next = run_ambd("run --config " + kConfig + " --duration-s 0.2 --state-dir " +
+                             (dir / "state").string() + " --log-dir " + (dir / "log").string());
   ASSERT_EQ(next.exit_code, 0) << next.output;
   EXPECT_NE(next.output.find("counted as a touchdown"), std::string::npos) << next.output;
   const nlohmann::json after = ambd::test::read_json_file(dir / "state" / "counters.json");
@@ -208,7 +210,7 @@ TEST(RecordsCli, SecondSignalDuringTheLandingIsATouchdown) {
 
 TEST(RecordsCli, UnknownRecordsKeyIsAConfigError) {
   const fs::path dir = fresh_dir("bad_key");
-  nlohmann::json cfg = ambd::test::read_json_file(ambd::test::repo_path("config/ambd.json"));
+  nlohmann::json cfg = ambd::test::read_shipped_json("config/ambd.json");
   cfg["records"] = {{"log_dir", "x"}, {"trip_captue_s", 2.0}};
   ambd::test::write_json_file(dir / "bad.json", cfg);
   const auto r = run_ambd("check-config " + (dir / "bad.json").string());
@@ -221,8 +223,8 @@ TEST(RecordsCli, CorruptCountersFileRefusesToStart) {
   fs::create_directories(dir / "state");
   const fs::path counters = dir / "state" / "counters.json";
   std::ofstream(counters) << "{\"format\": \"ambd-counters-1\", \"levitated_s\": 36";
-  const auto r = run_ambd("run --levitate --duration-s 1 --state-dir " + (dir / "state").string() +
-                          " --log-dir " + (dir / "log").string());
+  const auto r = run_ambd("run --config " + kConfig + " --levitate --duration-s 1 --state-dir " +
+                          (dir / "state").string() + " --log-dir " + (dir / "log").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(counters.string()), std::string::npos) << r.output;
   EXPECT_EQ(r.output.find("state levitating"), std::string::npos) << r.output;

@@ -13,15 +13,12 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include "tests/repo_path.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::string repo(const std::string& relative) {
-  return (fs::path(AMBD_SOURCE_DIR) / relative).string();
-}
 
 struct CliRun {
   int exit_code = -1;
@@ -99,7 +96,8 @@ class Daemon {
 
 TEST(RunCli, LevitatesThenLandsOnSigtermAndExitsZero) {
   // --duration-s bounds the run should the signal be lost; it is far beyond the test's steps.
-  Daemon d({"run", "--levitate", "--duration-s", "20"});
+  Daemon d({"run", "--config", ambd::test::repo_path("config/ambd.json"), "--levitate",
+            "--duration-s", "20"});
   ASSERT_TRUE(d.wait_for("state levitated")) << d.output;
   // Stay levitated for a second on the sim rig, then ask it to stop.
   std::this_thread::sleep_for(std::chrono::seconds(1));
@@ -120,7 +118,8 @@ TEST(RunCli, LevitatesThenLandsOnSigtermAndExitsZero) {
 }
 
 TEST(RunCli, DurationLimitLandsAndExitsZero) {
-  Daemon d({"run", "--levitate", "--duration-s", "1"});
+  Daemon d({"run", "--config", ambd::test::repo_path("config/ambd.json"), "--levitate",
+            "--duration-s", "1"});
   const int code = d.wait_exit();
   EXPECT_EQ(code, 0) << d.output;
   EXPECT_NE(d.output.find("state levitated"), std::string::npos) << d.output;
@@ -129,7 +128,8 @@ TEST(RunCli, DurationLimitLandsAndExitsZero) {
 }
 
 TEST(RunCli, SecondSignalStopsAtOnce) {
-  Daemon d({"run", "--levitate", "--duration-s", "20"});
+  Daemon d({"run", "--config", ambd::test::repo_path("config/ambd.json"), "--levitate",
+            "--duration-s", "20"});
   ASSERT_TRUE(d.wait_for("state levitated")) << d.output;
   d.signal(SIGTERM);
   ASSERT_TRUE(d.wait_for("SIGTERM: landing")) << d.output;
@@ -140,19 +140,25 @@ TEST(RunCli, SecondSignalStopsAtOnce) {
 }
 
 TEST(CheckConfigCli, DefaultConfigIsValid) {
-  const CliRun r = run_ambd("check-config " + repo("config/ambd.json"));
+  const CliRun r = run_ambd("check-config " + ambd::test::repo_path("config/ambd.json"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find(": ok"), std::string::npos) << r.output;
 }
 
+// The first three lines of a config in a scratch folder: its plant and controller files by
+// absolute path (a relative one would resolve against the scratch folder).
+std::string config_head() {
+  return "{\n  \"plant\": {\"model\": \"A\", \"params\": \"" +
+         ambd::test::repo_path("config/plants/paper_a.json") + "\"},\n  \"controller\": \"" +
+         ambd::test::repo_path("config/controllers/pid_paper_a.json") + "\",\n";
+}
+
 TEST(CheckConfigCli, UnknownKeyExitsTwoNamingLineAndKey) {
   const fs::path p = fs::temp_directory_path() / "ambd_run_cli_bad.json";
-  std::ofstream(p) << "{\n"
-                      "  \"plant\": {\"model\": \"A\"},\n"
-                      "  \"controller\": \"config/controllers/pid_paper_a.json\",\n"
-                      "  \"rt\": {\"rate_hz\": 10000,\n"
-                      "         \"priorty\": 80}\n"
-                      "}\n";
+  std::ofstream(p) << config_head() +
+                          "  \"rt\": {\"rate_hz\": 10000,\n"
+                          "         \"priorty\": 80}\n"
+                          "}\n";
   const CliRun r = run_ambd("check-config " + p.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(p.string() + ":5:"), std::string::npos) << r.output;
@@ -161,11 +167,9 @@ TEST(CheckConfigCli, UnknownKeyExitsTwoNamingLineAndKey) {
 
 TEST(CheckConfigCli, OutOfRangeValueExitsTwo) {
   const fs::path p = fs::temp_directory_path() / "ambd_run_cli_range.json";
-  std::ofstream(p) << "{\n"
-                      "  \"plant\": {\"model\": \"A\"},\n"
-                      "  \"controller\": \"config/controllers/pid_paper_a.json\",\n"
-                      "  \"rt\": {\"priority\": 150}\n"
-                      "}\n";
+  std::ofstream(p) << config_head() +
+                          "  \"rt\": {\"priority\": 150}\n"
+                          "}\n";
   const CliRun r = run_ambd("check-config " + p.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(p.string() + ":4:"), std::string::npos) << r.output;

@@ -11,7 +11,7 @@ namespace ambd::test {
 namespace {
 
 TEST(RunFaultsCli, EnabledFaultInjectionTripsTheDaemon) {
-  nlohmann::json config = read_json_file(repo_path("config/ambd.json"));
+  nlohmann::json config = read_shipped_json("config/ambd.json");
   config["fault_injection"] = {
       {"enabled", true},
       {"faults",
@@ -26,7 +26,7 @@ TEST(RunFaultsCli, EnabledFaultInjectionTripsTheDaemon) {
 }
 
 TEST(RunFaultsCli, DisabledFaultInjectionInjectsNothing) {
-  nlohmann::json config = read_json_file(repo_path("config/ambd.json"));
+  nlohmann::json config = read_shipped_json("config/ambd.json");
   config["fault_injection"]["enabled"] = false;
   config["fault_injection"]["faults"] = {
       {{"t_s", 0.5}, {"component", "displacement_sensor"}, {"axis", "x"}, {"kind", "garbage"}}};
@@ -40,7 +40,7 @@ TEST(RunFaultsCli, DisabledFaultInjectionInjectsNothing) {
 }
 
 TEST(RunFaultsCli, CheckConfigRejectsAFaultThatDoesNotApply) {
-  nlohmann::json config = read_json_file(repo_path("config/ambd.json"));
+  nlohmann::json config = read_shipped_json("config/ambd.json");
   config["fault_injection"]["faults"] = {
       {{"t_s", 0.5}, {"component", "amplifier"}, {"axis", "x"}, {"kind", "stuck"}}};
   const auto path = scratch_path("ambd_run_faults", "ambd_bad_fault.json");

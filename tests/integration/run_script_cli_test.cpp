@@ -168,7 +168,8 @@ TEST(RunScriptCli, AnUnknownCommandKeyIsAnError) {
   const fs::path script = dir / "script.json";
   std::ofstream(script) << "{\"commands\": [{\"t_s\": 0, \"command\": \"levitate\", "
                            "\"ramp\": 1}]}\n";
-  const auto r = run_ambd("run --script " + script.string() + " --state-dir " +
+  const auto r = run_ambd("run --config " + ambd::test::repo_path("config/ambd.json") +
+                          " --script " + script.string() + " --state-dir " +
                           (dir / "state").string() + " --log-dir " + (dir / "log").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("ramp"), std::string::npos) << r.output;
@@ -176,7 +177,7 @@ TEST(RunScriptCli, AnUnknownCommandKeyIsAnError) {
 
 TEST(RunScriptCli, ARotorNameThatIsNoFileNameIsAConfigError) {
   const fs::path dir = fresh_dir("bad_rotor");
-  nlohmann::json cfg = ambd::test::read_json_file(repo_path("config/ambd_compound.json"));
+  nlohmann::json cfg = ambd::test::read_shipped_json("config/ambd_compound.json");
   cfg["records"]["rotor"] = "../counters";
   ambd::test::write_json_file(dir / "bad.json", cfg);
   const auto r = run_ambd("check-config " + (dir / "bad.json").string());

@@ -32,7 +32,7 @@ nlohmann::json read_json(const fs::path& p) {
 }
 
 nlohmann::json scenario(const std::string& relative) {
-  return read_json(repo(relative));
+  return ambd::test::read_shipped_json(relative);
 }
 
 fs::path write_json(const std::string& name, const nlohmann::json& j) {
@@ -117,7 +117,7 @@ TEST(SimulateCli, MalformedJsonNamesTheLine) {
 TEST(SimulateCli, DivergingRunStillWritesAReport) {
   // The wrong loop sign: positive feedback drives the rotor into the ring.
   nlohmann::json s = scenario("config/scenarios/paper_a_pid_200hz.json");
-  const nlohmann::json pid = read_json(repo("config/controllers/pid_paper_a.json"));
+  const nlohmann::json pid = ambd::test::read_shipped_json("config/controllers/pid_paper_a.json");
   s["controller"] = {{"kind", "pid"}, {"pid", pid.at("pid")}};
   s["controller"]["pid"]["kp_A_per_m"] = -3e4;
   s["controller"]["pid"]["output_limit_A"] = 1e300;

@@ -41,7 +41,7 @@ nlohmann::json simulate(const std::string& name) {
 }
 
 nlohmann::json scenario(const std::string& name) {
-  return ambd::test::read_json_file(ambd::test::repo_path("config/scenarios/" + name + ".json"));
+  return ambd::test::read_shipped_json("config/scenarios/" + name + ".json");
 }
 
 const nlohmann::json* identified_event(const nlohmann::json& rep) {

@@ -75,8 +75,8 @@ TEST(SupervisedFaults, DivergenceInAWronglyScheduledBandFallsBackTheSame) {
 TEST(SupervisedFaults, StableThetaDoesNotFallBack) {
   // The control case of the divergence scenario: the same run with the stable schedule.
   const auto in = scratch_path("ambd_faults", "stable_theta_in.json");
-  json scenario = read_json_file(repo_path("config/scenarios/faults/notch_divergence.json"));
-  scenario["supervisor"] = "config/supervisor/supervisor.json";
+  json scenario = read_shipped_json("config/scenarios/faults/notch_divergence.json");
+  scenario["supervisor"] = repo_path("config/supervisor/supervisor.json");
   write_json_file(in, scenario);
   const json r = simulate(in.string());
   EXPECT_EQ(r["final_state"], "compensating");
@@ -116,7 +116,7 @@ void expect_degraded_landing(const json& r, double detect_s, double max_speed_m_
 // The scenario with its fault moved to axis, run twice: the second time with a window
 // "to_contact" from the fault to the first touchdown of the first run.
 json with_fault_axis(const std::string& scenario, const std::string& axis) {
-  json sc = read_json_file(repo_path(scenario));
+  json sc = read_shipped_json(scenario);
   sc["faults"][0]["axis"] = axis;
   const auto in = scratch_path("ambd_faults", sc["name"].get<std::string>() + "_" + axis + ".json");
   write_json_file(in, sc);
@@ -172,9 +172,9 @@ TEST(SupervisedFaults, ModelCXASensorNaNLandsTheOtherAxesSoftly) {
   // axes land by the ramp. (Once all coils are off the rotor, spinning at 50 Hz with no bias
   // to pin it, rattles on the rings as after any landing of model C: those contacts are in
   // faulted, not judged here.)
-  json sc = read_json_file(repo_path("config/scenarios/faults/sensor_nan.json"));
+  json sc = read_shipped_json("config/scenarios/faults/sensor_nan.json");
   sc["plant"] = {{"model", "C"},
-                 {"params", "config/plants/paper_a_rotor.json"},
+                 {"params", repo_path("config/plants/paper_a_rotor.json")},
                  {"initial", {{"on_touchdown", true}}}};
   sc["faults"][0]["axis"] = "xA";
   const auto in = scratch_path("ambd_faults", "sensor_nan_model_c.json");

@@ -54,7 +54,8 @@ TEST(SystemdNotifyCli, RunSendsReadyStatusWatchdogAndStopping) {
   ASSERT_TRUE(m.socket.ok()) << m.socket.path();
   NotifyCollector& collector = m.collector;
 
-  const ambd::test::CliRun r = ambd::test::run_ambd("run --levitate --duration-s 1.5");
+  const ambd::test::CliRun r = ambd::test::run_ambd(
+      "run --config " + ambd::test::repo_path("config/ambd.json") + " --levitate --duration-s 1.5");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("systemd: notify socket, watchdog 0.2"), std::string::npos) << r.output;
   ASSERT_TRUE(collector.wait_for("STOPPING=1", 2.0));
@@ -99,13 +100,15 @@ TEST(SystemdNotifyCli, FrozenRtThreadStopsTheWatchdogPings) {
   NotifyCollector& collector = m.collector;
   const fs::path log = ambd::test::scratch_path("ambd_notify_cli", "frozen.log");
 
+  const std::string config = ambd::test::repo_path("config/ambd.json");
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
-    execl(AMBD_BINARY, AMBD_BINARY, "run", "--duration-s", "30", static_cast<char*>(nullptr));
+    execl(AMBD_BINARY, AMBD_BINARY, "run", "--config", config.c_str(), "--duration-s", "30",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   auto log_text = [&] {

@@ -31,8 +31,8 @@ TEST(ThetaScheduleCli, WritesTheScheduleOfTheCompoundController) {
   EXPECT_NE(r.output.find("stable theta (eigenvalues)"), std::string::npos) << r.output;
   const nlohmann::json file = ambd::test::read_json_file(out);
   ASSERT_EQ(file.at("points").size(), 3u);
-  const nlohmann::json committed = ambd::test::read_json_file(
-      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_compound.json"));
+  const nlohmann::json committed =
+      ambd::test::read_shipped_json("config/supervisor/theta_schedule_paper_a_compound.json");
   double previous = NAN;
   for (const auto& p : file.at("points")) {
     const double theta = p.at("theta_deg").get<double>();
@@ -55,8 +55,8 @@ TEST(ThetaScheduleCli, WritesTheScheduleOfTheCompoundController) {
 }
 
 TEST(ThetaScheduleCli, CommittedScheduleCoversTenToThreeHundredHz) {
-  const nlohmann::json committed = ambd::test::read_json_file(
-      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_compound.json"));
+  const nlohmann::json committed =
+      ambd::test::read_shipped_json("config/supervisor/theta_schedule_paper_a_compound.json");
   const auto& points = committed.at("points");
   ASSERT_EQ(points.size(), 59u);
   EXPECT_DOUBLE_EQ(points.front().at("speed_hz").get<double>(), 10.0);
@@ -90,16 +90,16 @@ TEST(ThetaScheduleCli, HarmonicMarginsAndRefusals) {
 // converges with theta 10 deg inside either edge of the committed stable interval and falls back
 // to PID (notch divergence) 10 deg outside it.
 TEST(ThetaScheduleCli, SimulatorAgreesWithTheEigenvalueEdgesAt200Hz) {
-  const nlohmann::json committed = ambd::test::read_json_file(
-      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_compound.json"));
+  const nlohmann::json committed =
+      ambd::test::read_shipped_json("config/supervisor/theta_schedule_paper_a_compound.json");
   const nlohmann::json* p = point_at(committed, 200.0);
   ASSERT_NE(p, nullptr);
   const double from = p->at("stable_deg")[0].get<double>();
   const double to = p->at("stable_deg")[1].get<double>();
   nlohmann::json controller =
-      ambd::test::read_json_file(ambd::test::repo_path("config/controllers/compound_paper_a.json"));
-  nlohmann::json scenario = ambd::test::read_json_file(
-      ambd::test::repo_path("config/scenarios/paper_a_compound_200hz.json"));
+      ambd::test::read_shipped_json("config/controllers/compound_paper_a.json");
+  nlohmann::json scenario =
+      ambd::test::read_shipped_json("config/scenarios/paper_a_compound_200hz.json");
   const struct {
     double theta_deg;
     bool stable;

@@ -14,7 +14,7 @@
 #include "control/plant/point_mass_plant.hpp"
 #include "daemon/config/controller_factory.hpp"
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::control {
 namespace {
@@ -23,7 +23,7 @@ constexpr double kTs = 1e-4;
 constexpr int kDelay = 1;
 
 std::unique_ptr<Controller> shipped(const char* file) {
-  const config::JsonSource src = config::load_json_file(daemon::resolve_repo_path(file));
+  const config::JsonSource src = config::load_json_file(ambd::test::repo_path(file));
   config::ObjectReader r(src, src.root, "");
   auto c = config::make_controller(r, 2, kTs);
   r.finish();

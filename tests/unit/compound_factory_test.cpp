@@ -10,8 +10,8 @@
 #include "control/controllers/compound_controller.hpp"
 #include "daemon/config/controller_factory.hpp"
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
 #include "daemon/sim/scenario.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::config {
 namespace {
@@ -47,7 +47,7 @@ std::string compound(const std::string& extra) {
 
 TEST(CompoundFactory, ShippedFileBuildsWhatItDescribes) {
   const JsonSource src =
-      load_json_file(daemon::resolve_repo_path("config/controllers/compound_paper_a.json"));
+      load_json_file(ambd::test::repo_path("config/controllers/compound_paper_a.json"));
   ObjectReader r(src, src.root, "");
   auto c = make_controller(r, 2, kTs);
   r.finish();
@@ -69,7 +69,7 @@ TEST(CompoundFactory, ShippedFileBuildsWhatItDescribes) {
 
 TEST(CompoundFactory, ModelCFileMovesTheEstimateToTheBearingPlanes) {
   const JsonSource src =
-      load_json_file(daemon::resolve_repo_path("config/controllers/compound_paper_a_rotor.json"));
+      load_json_file(ambd::test::repo_path("config/controllers/compound_paper_a_rotor.json"));
   ObjectReader r(src, src.root, "");
   auto c = make_controller(r, 4, kTs);
   r.finish();
@@ -126,7 +126,8 @@ TEST(CompoundFactory, LoadsAStoredRunoutTable) {
 }
 
 TEST(CompoundScenario, WindowSeriesExpandsIntoBackToBackWindows) {
-  const sim::Scenario s = sim::load_scenario("config/scenarios/paper_a_compound_200hz.json");
+  const sim::Scenario s =
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/paper_a_compound_200hz.json"));
   int series = 0;
   double last_to = -1.0;
   for (const auto& w : s.windows) {

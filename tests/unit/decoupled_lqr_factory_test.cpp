@@ -10,19 +10,22 @@
 
 #include "control/controllers/decoupled_lqr_controller.hpp"
 #include "daemon/config/controller_factory.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::config {
 namespace {
 
 std::string shipped() {
-  std::ifstream in(std::string(AMBD_SOURCE_DIR) + "/config/controllers/decoupled_lqr_paper_b.json");
+  std::ifstream in(ambd::test::repo_path("config/controllers/decoupled_lqr_paper_b.json"));
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
 
+// Text parsed as if it were a file in config/controllers/, as the shipped one it starts from is:
+// its "plant_params" path resolves against that folder.
 std::unique_ptr<control::Controller> make(const std::string& text, std::size_t axes = 2) {
-  const JsonSource src = parse_json(text, "c.json");
+  const JsonSource src = parse_json(text, ambd::test::repo_path("config/controllers/c.json"));
   ObjectReader root(src, src.root, "");
   auto c = make_controller(root, axes, 1e-4);
   root.finish();
@@ -94,7 +97,7 @@ TEST(DecoupledLqrFactory, BadKeysAreRejectedWithTheirPlace) {
             })).find("nope"),
             std::string::npos);
   EXPECT_NE(error_of(edited([](nlohmann::json& j) {
-              j["decoupled_lqr"]["plant_params"] = "config/plants/paper_a.json";
+              j["decoupled_lqr"]["plant_params"] = "../plants/paper_a.json";
             })).find("not model \"B\""),
             std::string::npos);
   EXPECT_NE(error_of(edited([](nlohmann::json& j) {

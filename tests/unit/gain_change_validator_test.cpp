@@ -12,8 +12,8 @@
 
 #include "control/design/harmonic_stability.hpp"
 #include "daemon/sim/harmonic_analysis.hpp"
-#include "daemon/config/plant_params.hpp"
 #include "daemon/sim/scenario.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::control {
 namespace {
@@ -21,8 +21,8 @@ namespace {
 constexpr double kRad = std::numbers::pi / 180.0;
 
 const daemon::HarmonicModel& shipped() {
-  static const daemon::HarmonicModel m = daemon::harmonic_model(sim::load_scenario(
-      daemon::resolve_repo_path("config/scenarios/paper_a_compound_200hz.json")));
+  static const daemon::HarmonicModel m = daemon::harmonic_model(
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/paper_a_compound_200hz.json")));
   return m;
 }
 
@@ -119,8 +119,8 @@ TEST(GainChangeValidator, EpsChangeIsCheckedByTheEigenvalues) {
 // loop at the present speed. At 200 Hz the eigenvalue intervals are translational [-189.5, -18.8]
 // and conical [-47.7, 95.1] deg (docs/stability.md).
 std::vector<ModeUnderChange> model_c_modes(double speed_hz) {
-  static const daemon::HarmonicModel m = daemon::harmonic_model(sim::load_scenario(
-      daemon::resolve_repo_path("config/scenarios/model_c_compound_200hz.json")));
+  static const daemon::HarmonicModel m = daemon::harmonic_model(
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/model_c_compound_200hz.json")));
   std::vector<ModeUnderChange> modes;
   for (const daemon::HarmonicMode& mode : m.modes) {
     modes.push_back({mode.name, mode.plant_at(speed_hz), mode.design});

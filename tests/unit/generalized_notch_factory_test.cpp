@@ -9,14 +9,17 @@
 #include "control/controllers/generalized_notch_controller.hpp"
 #include "daemon/config/controller_factory.hpp"
 #include "daemon/config/json_reader.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::config {
 namespace {
 
 constexpr double kTs = 1e-4;
 
+// Text parsed as if it were a file in config/controllers/: "../plants/*.json" are the shipped
+// parameter files.
 std::unique_ptr<control::Controller> build(const std::string& text, std::size_t axes) {
-  const JsonSource src = parse_json(text, "gnf.json");
+  const JsonSource src = parse_json(text, ambd::test::repo_path("config/controllers/gnf.json"));
   ObjectReader r(src, src.root, "");
   auto c = make_controller(r, axes, kTs);
   r.finish();
@@ -38,7 +41,9 @@ std::string section(const std::string& design_extra, const std::string& harmonic
     "pid": {"kp_A_per_m": 30000, "ti_s": 0.15, "td_s": 0.0023333, "tf_s": 5e-7,
             "output_limit_A": 4},
     "design_plant": {"plant": {"model": ")" +
-         model + R"("}, "k_x_N_m": 2.8e6, "k_i_N_A": 416)" + design_extra + R"(},
+         model + R"(", "params": ")" +
+         (model == "C" ? "../plants/paper_a_rotor.json" : "../plants/paper_a.json") +
+         R"("}, "k_x_N_m": 2.8e6, "k_i_N_A": 416)" + design_extra + R"(},
     "generalized_notch": {"harmonics": )" +
          harmonics + R"(, "speed_grid_hz": {"first": 10, "step": 5, "points": 20}}})";
 }

@@ -15,13 +15,13 @@
 #include "allocation_counter.hpp"
 #include "control/controllers/generalized_notch.hpp"
 #include "control/controllers/generalized_notch_controller.hpp"
+#include "control/controllers/pid_controller.hpp"
 #include "control/design/generalized_notch_design.hpp"
 #include "control/design/loop_analysis.hpp"
-#include "control/controllers/pid_controller.hpp"
 #include "control/plant/point_mass_plant.hpp"
 #include "daemon/config/controller_factory.hpp"
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::control {
 namespace {
@@ -296,7 +296,7 @@ TEST(GeneralizedNotchDesign, ModelAResponsesMatchTheSampledAxisLoop) {
 }
 
 std::unique_ptr<Controller> shipped(const char* file, std::size_t axes) {
-  const config::JsonSource src = config::load_json_file(daemon::resolve_repo_path(file));
+  const config::JsonSource src = config::load_json_file(ambd::test::repo_path(file));
   config::ObjectReader r(src, src.root, "");
   auto c = config::make_controller(r, axes, kTs);
   r.finish();

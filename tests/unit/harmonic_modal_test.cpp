@@ -13,11 +13,11 @@
 #include "control/controllers/compound_controller.hpp"
 #include "control/design/harmonic_stability.hpp"
 #include "control/plant/rigid_rotor_plant.hpp"
-#include "daemon/sim/harmonic_analysis.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/plant_factory.hpp"
-#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
 #include "daemon/sim/scenario.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::control {
 namespace {
@@ -129,7 +129,7 @@ TEST(ModalReduction, RefusesAsymmetricBearings) {
 // with the plane's theta on both the modal loop is the per-plane loop.
 TEST(ModalReduction, TwoDecoupledPlanesReproduceThePlaneAnalysis) {
   const sim::Scenario s =
-      sim::load_scenario(daemon::resolve_repo_path("config/scenarios/paper_a_compound_200hz.json"));
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/paper_a_compound_200hz.json"));
   const daemon::HarmonicModel plane = daemon::harmonic_model(s);
   const plant::LinearModel one = daemon::linearisable(*s.plant)->linearised(0.0);
   const Eigen::Index n = one.a.rows();
@@ -190,8 +190,8 @@ TEST(ModalHarmonicDesign, EachModeItsPhaseAndBearingMix) {
 // Model C's shipped controller (config/controllers/compound_paper_a_rotor.json): at 200 Hz both
 // modes are stable at their shipped phases, and the analysis finds a stable interval around each.
 TEST(ModalHarmonicAnalysis, ModelCShippedPhasesAreStableAt200Hz) {
-  const daemon::HarmonicModel m = daemon::harmonic_model(sim::load_scenario(
-      daemon::resolve_repo_path("config/scenarios/model_c_compound_200hz.json")));
+  const daemon::HarmonicModel m = daemon::harmonic_model(
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/model_c_compound_200hz.json")));
   ASSERT_TRUE(m.modal());
   ASSERT_EQ(m.modes.size(), 2u);
   ThetaScanOptions o;

@@ -1,7 +1,7 @@
 // Paper A's stability conditions and the eigenvalue theta map on our model of its rig
-// (control/design/harmonic_stability.hpp), against the paper's design claims where they are consistent
-// and against the reference model (shared/reference/model-check/REPORT.md A3, A5) where they
-// are not.
+// (control/design/harmonic_stability.hpp), against the paper's design claims where they are
+// consistent and against the reference model (shared/reference/model-check/REPORT.md A3, A5) where
+// they are not.
 #include "control/design/harmonic_stability.hpp"
 
 #include <cmath>
@@ -12,10 +12,10 @@
 
 #include "control/controllers/adaptive_notch.hpp"
 
-#include "daemon/sim/harmonic_analysis.hpp"
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
 #include "daemon/sim/scenario.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::control {
 namespace {
@@ -23,7 +23,7 @@ namespace {
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 daemon::HarmonicModel load(const char* scenario) {
-  const sim::Scenario s = sim::load_scenario(daemon::resolve_repo_path(scenario));
+  const sim::Scenario s = sim::load_scenario(ambd::test::repo_path(scenario));
   return daemon::harmonic_model(s);
 }
 
@@ -286,7 +286,7 @@ TEST(HarmonicStability, ShippedGainIsInsideTheEigenvalueLimitAlongTheScheduledRa
   // (at the scheduled theta: 0.0144 A/A at 50 Hz is the least, 0.019-0.022 from 100 Hz up,
   // against 0.0101).
   const config::JsonSource schedule = config::load_json_file(
-      daemon::resolve_repo_path("config/supervisor/theta_schedule_paper_a_compound.json"));
+      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_compound.json"));
   int checked = 0;
   for (const nlohmann::json& p : schedule.root.at("points")) {
     const double speed_hz = p.at("speed_hz").get<double>();

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -16,9 +16,9 @@ struct Case {
 };
 
 void expect_recorded_figures_match(const Case& c) {
-  const sim::Scenario s = sim::load_scenario(c.scenario);
+  const sim::Scenario s = sim::load_scenario(ambd::test::repo_path(c.scenario));
   const auto loops = analyze_loops(s, 0.0);
-  const config::JsonSource file = config::load_json_file(resolve_repo_path(c.controller_file));
+  const config::JsonSource file = config::load_json_file(ambd::test::repo_path(c.controller_file));
   const nlohmann::json& recorded = file.root.at("loop_figures");
   for (const auto& l : loops) {
     SCOPED_TRACE(std::string(c.scenario) + " axis " + l.axis);
@@ -43,7 +43,8 @@ TEST(LoopDesign, PaperBPidFiguresAreTheRecordedOnes) {
 }
 
 TEST(LoopDesign, PaperAPidMatchesTheReferenceModel) {
-  const sim::Scenario s = sim::load_scenario("config/scenarios/levitation_pid.json");
+  const sim::Scenario s =
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/levitation_pid.json"));
   for (const auto& l : analyze_loops(s, 0.0)) {
     // model-check/amb000_loop.txt: crossover 1075 rad/s, PM 39.8 deg, peak |S| 1.73 at
     // 1643 rad/s, gain margins -12.7 dB (9.4 Hz) and +12.5 dB (549 Hz).
@@ -59,7 +60,8 @@ TEST(LoopDesign, PaperAPidMatchesTheReferenceModel) {
 }
 
 TEST(LoopDesign, CoupledPlantIsRefused) {
-  const sim::Scenario s = sim::load_scenario("config/scenarios/model_c_pid_200hz.json");
+  const sim::Scenario s =
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/model_c_pid_200hz.json"));
   EXPECT_THROW((void)analyze_loops(s, 0.0), config::ConfigError);
 }
 

@@ -12,6 +12,7 @@
 
 #include "control/plant/point_mass_plant.hpp"
 #include "control/plant/rigid_rotor_plant.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -22,9 +23,13 @@ using config::ObjectReader;
 
 constexpr double kTs = 1e-4;
 
+// Text parsed as if it were a file t.json in config/scenarios/: its relative paths resolve as a
+// shipped scenario's do (against its folder).
+const std::string kScenarioName = ambd::test::repo_path("config/scenarios/t.json");
+
 // A scenario-like document {"plant": {...}, "disturbances": {...}} built from text.
 struct Doc {
-  explicit Doc(const std::string& text) : src(config::parse_json(text, "t.json")) {}
+  explicit Doc(const std::string& text) : src(config::parse_json(text, kScenarioName)) {}
   std::unique_ptr<plant::Plant> make(std::uint64_t seed = 1) {
     ObjectReader root(src, src.root, "");
     ObjectReader plant_section = root.object("plant");
@@ -69,7 +74,7 @@ std::string temp_file(const std::string& name, const std::string& text) {
 }
 
 TEST(PlantFactory, ModelAFromTheDefaultParamsFile) {
-  auto p = Doc(R"({"plant": {"model": "A"}})").make();
+  auto p = Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json"}})").make();
   ASSERT_EQ(p->axes(), 2U);
   EXPECT_NEAR(largest_real_pole(*p), std::sqrt(2.8e6 / 25.98), 1e-6);
   // Rests on the ring at the file's clearance.
@@ -82,7 +87,7 @@ TEST(PlantFactory, ModelAFromTheDefaultParamsFile) {
 }
 
 TEST(PlantFactory, ModelCFromItsParamsFile) {
-  auto p = Doc(R"({"plant": {"model": "C", "params": "config/plants/paper_a_rotor.json"}})").make();
+  auto p = Doc(R"({"plant": {"model": "C", "params": "../plants/paper_a_rotor.json"}})").make();
   ASSERT_EQ(p->axes(), 4U);
   auto* c = dynamic_cast<plant::RigidRotorPlant*>(p.get());
   ASSERT_NE(c, nullptr);
@@ -92,9 +97,13 @@ TEST(PlantFactory, ModelCFromItsParamsFile) {
 }
 
 TEST(PlantFactory, OverridesApply) {
-  auto p = Doc(R"({"plant": {"model": "A", "overrides": {"k_x": 2.24e6, "m": 20}}})").make();
+  auto p =
+      Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "overrides": {"k_x": 2.24e6, "m": 20}}})")
+          .make();
   EXPECT_NEAR(largest_real_pole(*p), std::sqrt(2.24e6 / 20.0), 1e-6);
-  auto c = Doc(R"({"plant": {"model": "C", "overrides": {"k_x_B": 1e6, "l_s": 0.2}}})").make();
+  auto c =
+      Doc(R"({"plant": {"model": "C", "params": "../plants/paper_a_rotor.json", "overrides": {"k_x_B": 1e6, "l_s": 0.2}}})")
+          .make();
   auto* rc = dynamic_cast<plant::RigidRotorPlant*>(c.get());
   ASSERT_NE(rc, nullptr);
   EXPECT_EQ(rc->params().bearings[1].k_x_N_m, 1e6);
@@ -103,17 +112,24 @@ TEST(PlantFactory, OverridesApply) {
 }
 
 TEST(PlantFactory, UnknownKeysNameKeyAndLine) {
-  const std::string plant_key = error_of("{\"plant\": {\n  \"model\": \"A\",\n  \"modle\": 1\n}}");
+  const std::string plant_key = error_of(
+      "{\"plant\": {\n  \"model\": \"A\", \"params\": \"../plants/paper_a.json\",\n  \"modle\": "
+      "1\n}}");
   EXPECT_NE(plant_key.find("t.json:3: /plant/modle: unknown key"), std::string::npos) << plant_key;
   const std::string override_key = error_of(
-      "{\"plant\": {\"model\": \"A\",\n \"overrides\": {\n  \"k_x\": 1e6,\n  \"kx\": 2\n}}}");
+      "{\"plant\": {\"model\": \"A\", \"params\": \"../plants/paper_a.json\",\n \"overrides\": {\n "
+      " \"k_x\": 1e6,\n  \"kx\": 2\n}}}");
   EXPECT_NE(override_key.find("t.json:4: /plant/overrides/kx: unknown key"), std::string::npos)
       << override_key;
   // A model C key is unknown to model A.
-  EXPECT_NE(error_of(R"({"plant": {"model": "A", "overrides": {"k_x_A": 1}}})").find("unknown key"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "overrides": {"k_x_A": 1}}})")
+          .find("unknown key"),
+      std::string::npos);
   const std::string dist_key = error_of(
-      "{\"plant\": {\"model\": \"A\"},\n \"disturbances\": {\n  \"unbalance\": {\n   "
+      "{\"plant\": {\"model\": \"A\", \"params\": \"../plants/paper_a.json\"},\n \"disturbances\": "
+      "{\n  \"unbalance\": {\n   "
       "\"couple_eccentricity_m\": 1e-6}}}");
   EXPECT_NE(dist_key.find("t.json:4: /disturbances/unbalance/couple_eccentricity_m: unknown key"),
             std::string::npos)
@@ -121,29 +137,38 @@ TEST(PlantFactory, UnknownKeysNameKeyAndLine) {
 }
 
 TEST(PlantFactory, RangesAreChecked) {
-  const std::string msg = error_of(R"({"plant": {"model": "A", "overrides": {"m": -1}}})");
+  const std::string msg = error_of(
+      R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "overrides": {"m": -1}}})");
   EXPECT_NE(msg.find("/plant/overrides/m: must be > 0"), std::string::npos) << msg;
-  EXPECT_NE(error_of(R"({"plant": {"model": "A", "sub_steps": 0}})").find("/plant/sub_steps"),
-            std::string::npos);
-  const std::string gap =
-      error_of(R"({"plant": {"model": "A", "overrides": {"contact_rearm_gap": 1e-3}}})");
+  EXPECT_NE(
+      error_of(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "sub_steps": 0}})")
+          .find("/plant/sub_steps"),
+      std::string::npos);
+  const std::string gap = error_of(
+      R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "overrides": {"contact_rearm_gap": 1e-3}}})");
   EXPECT_NE(gap.find("must be below the clearance"), std::string::npos) << gap;
 }
 
 TEST(PlantFactory, IntegrationMethodIsChosenPerPlant) {
-  auto exact = Doc(R"({"plant": {"model": "A"}})").make();
-  auto rk4 = Doc(R"({"plant": {"model": "A", "integration": "rk4"}})").make();
-  auto c = Doc(R"({"plant": {"model": "C", "integration": "exact"}})").make();
+  auto exact = Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json"}})").make();
+  auto rk4 =
+      Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "integration": "rk4"}})")
+          .make();
+  auto c =
+      Doc(R"({"plant": {"model": "C", "params": "../plants/paper_a_rotor.json", "integration": "exact"}})")
+          .make();
   EXPECT_EQ(dynamic_cast<plant::PointMassPlant&>(*exact).params().integration,
             plant::Integration::kExactAwayFromRing);
   EXPECT_EQ(dynamic_cast<plant::PointMassPlant&>(*rk4).params().integration,
             plant::Integration::kRk4Only);
   EXPECT_EQ(dynamic_cast<plant::RigidRotorPlant&>(*c).params().integration,
             plant::Integration::kExactAwayFromRing);
-  const std::string bad = error_of(R"({"plant": {"model": "A", "integration": "euler"}})");
+  const std::string bad = error_of(
+      R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "integration": "euler"}})");
   EXPECT_NE(bad.find("/plant/integration: must be \"exact\" or \"rk4\""), std::string::npos) << bad;
   // Model B is always RK4 (its bearing force is nonlinear): the key is not one of its keys.
-  const std::string b = error_of(R"({"plant": {"model": "B", "integration": "rk4"}})");
+  const std::string b = error_of(
+      R"({"plant": {"model": "B", "params": "../plants/paper_b.json", "integration": "rk4"}})");
   EXPECT_NE(b.find("/plant/integration: unknown key"), std::string::npos) << b;
 }
 
@@ -153,7 +178,7 @@ TEST(PlantFactory, UnknownModelIsRejected) {
 }
 
 TEST(PlantFactory, ParamsFileIsStrict) {
-  const std::filesystem::path good = std::string(AMBD_SOURCE_DIR) + "/config/plants/paper_a.json";
+  const std::filesystem::path good = ambd::test::repo_path("config/plants/paper_a.json");
   std::ifstream in(good);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto with = [&](const std::string& from, const std::string& to) {
@@ -186,34 +211,48 @@ TEST(PlantFactory, ParamsFileIsStrict) {
   EXPECT_NE(error_of(plant_with(no_source)).find("must say where the value is from"),
             std::string::npos);
 
-  msg = error_of(R"({"plant": {"model": "A", "params": "config/plants/paper_a_rotor.json"}})");
+  msg = error_of(R"({"plant": {"model": "A", "params": "../plants/paper_a_rotor.json"}})");
   EXPECT_NE(msg.find("this file is for model \"C\""), std::string::npos) << msg;
   EXPECT_NE(error_of(plant_with("/nonexistent/p.json")).find("cannot open"), std::string::npos);
 }
 
 TEST(PlantFactory, InitialPlacement) {
-  auto p = Doc(R"({"plant": {"model": "A", "initial": {"x_m": 1e-5, "y_m": -2e-5}}})").make();
+  auto p =
+      Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "initial": {"x_m": 1e-5, "y_m": -2e-5}}})")
+          .make();
   EXPECT_DOUBLE_EQ(signal(*p, "x_true"), 1e-5);
   EXPECT_DOUBLE_EQ(signal(*p, "y_true"), -2e-5);
-  auto q = Doc(R"({"plant": {"model": "A", "initial": {"on_touchdown": true}}})").make();
+  auto q =
+      Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "initial": {"on_touchdown": true}}})")
+          .make();
   EXPECT_DOUBLE_EQ(signal(*q, "y_true"), -250e-6);
-  auto centred = Doc(R"({"plant": {"model": "A", "initial": {"on_touchdown": false}}})").make();
+  auto centred =
+      Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "initial": {"on_touchdown": false}}})")
+          .make();
   EXPECT_DOUBLE_EQ(signal(*centred, "y_true"), 0.0);
-  EXPECT_NE(error_of(R"({"plant": {"model": "A", "initial": {"on_touchdown": true, "x_m": 0}}})")
-                .find("/plant/initial/on_touchdown"),
-            std::string::npos);
-  EXPECT_NE(error_of(R"({"plant": {"model": "A", "initial": {"y_m": -3e-4}}})")
-                .find("within the touchdown clearance"),
-            std::string::npos);
-  auto c = Doc(R"({"plant": {"model": "C", "initial": {"x_m": 0, "slope_x_rad": 1e-4}}})").make();
+  EXPECT_NE(
+      error_of(
+          R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "initial": {"on_touchdown": true, "x_m": 0}}})")
+          .find("/plant/initial/on_touchdown"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of(
+          R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "initial": {"y_m": -3e-4}}})")
+          .find("within the touchdown clearance"),
+      std::string::npos);
+  auto c =
+      Doc(R"({"plant": {"model": "C", "params": "../plants/paper_a_rotor.json", "initial": {"x_m": 0, "slope_x_rad": 1e-4}}})")
+          .make();
   EXPECT_NEAR(signal(*c, "xA_true"), 0.168e-4, 1e-15);
-  EXPECT_NE(error_of(R"({"plant": {"model": "C", "initial": {"slope_y_rad": 3e-3}}})")
-                .find("at both rings"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          R"({"plant": {"model": "C", "params": "../plants/paper_a_rotor.json", "initial": {"slope_y_rad": 3e-3}}})")
+          .find("at both rings"),
+      std::string::npos);
 }
 
 TEST(PlantFactory, DisturbancesReplaceTheFilesValues) {
-  Doc doc(R"({"plant": {"model": "A", "initial": {"x_m": 0},
+  Doc doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "initial": {"x_m": 0},
                          "overrides": {"k_x": 0, "g": 0, "clearance": 1}},
               "disturbances": {"unbalance": {"eccentricity_m": 2e-6, "phase_deg": 0},
                                "runout": [{"order": 2, "amplitude_m": 1e-6, "phase_deg": 90}],
@@ -234,7 +273,7 @@ TEST(PlantFactory, DisturbancesReplaceTheFilesValues) {
 }
 
 TEST(PlantFactory, NoiseFromTheFileIsSeeded) {
-  const std::string text = R"({"plant": {"model": "C"}})";
+  const std::string text = R"({"plant": {"model": "C", "params": "../plants/paper_a_rotor.json"}})";
   auto a = Doc(text).make(11);
   auto b = Doc(text).make(11);
   auto c = Doc(text).make(12);
@@ -244,11 +283,13 @@ TEST(PlantFactory, NoiseFromTheFileIsSeeded) {
 }
 
 TEST(PlantFactory, SubStepsFollowTheControlPeriod) {
-  const auto src = config::parse_json(R"({"model": "A"})", "t.json");
+  const auto src =
+      config::parse_json(R"({"model": "A", "params": "../plants/paper_a.json"})", kScenarioName);
   ObjectReader section(src, src.root, "");
   auto p = make_plant(section, nullptr, 1, 5e-4);
   EXPECT_EQ(dynamic_cast<plant::PointMassPlant&>(*p).sub_steps(), 20);
-  auto q = Doc(R"({"plant": {"model": "A", "sub_steps": 7}})").make();
+  auto q = Doc(R"({"plant": {"model": "A", "params": "../plants/paper_a.json", "sub_steps": 7}})")
+               .make();
   EXPECT_EQ(dynamic_cast<plant::PointMassPlant&>(*q).sub_steps(), 7);
 }
 

@@ -7,12 +7,16 @@
 
 #include "control/plant/model_b.hpp"
 #include "daemon/config/plant_factory.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::daemon {
 namespace {
 
+// Text parsed as if it were a file t.json in config/scenarios/: "../plants/paper_b.json" is the
+// shipped parameter file.
 std::unique_ptr<plant::Plant> make(const std::string& text) {
-  const config::JsonSource src = config::parse_json(text, "t.json");
+  const config::JsonSource src =
+      config::parse_json(text, ambd::test::repo_path("config/scenarios/t.json"));
   config::ObjectReader root(src, src.root, "");
   config::ObjectReader plant_section = root.object("plant");
   std::optional<config::ObjectReader> dist = root.optional_object("disturbances");
@@ -36,7 +40,7 @@ double largest_real_pole(const plant::Plant& p) {
 }
 
 TEST(PlantFactoryModelB, FromTheDefaultParamsFile) {
-  auto p = make(R"({"plant": {"model": "B"}})");
+  auto p = make(R"({"plant": {"model": "B", "params": "../plants/paper_b.json"}})");
   ASSERT_EQ(p->axes(), 2U);
   auto* b = dynamic_cast<plant::ModelBPlant*>(p.get());
   ASSERT_NE(b, nullptr);
@@ -56,7 +60,8 @@ TEST(PlantFactoryModelB, FromTheDefaultParamsFile) {
 }
 
 TEST(PlantFactoryModelB, OverridesAndPlacement) {
-  auto p = make(R"({"plant": {"model": "B", "overrides": {"m": 10, "magnetic_centre_y": 2e-5},
+  auto p = make(
+      R"({"plant": {"model": "B", "params": "../plants/paper_b.json", "overrides": {"m": 10, "magnetic_centre_y": 2e-5},
                     "initial": {"x_m": 1e-5, "y_m": -2e-5}}})");
   auto* b = dynamic_cast<plant::ModelBPlant*>(p.get());
   ASSERT_NE(b, nullptr);
@@ -68,18 +73,20 @@ TEST(PlantFactoryModelB, OverridesAndPlacement) {
 
 TEST(PlantFactoryModelB, AmplifierBandwidthIsNotAKeyOfModelB) {
   // Eq (7) derives the lag from R, L, AMP_KP and i_co: a separate bandwidth would contradict it.
-  const std::string msg =
-      error_of(R"({"plant": {"model": "B", "overrides": {"amplifier_bandwidth": 3640}}})");
+  const std::string msg = error_of(
+      R"({"plant": {"model": "B", "params": "../plants/paper_b.json", "overrides": {"amplifier_bandwidth": 3640}}})");
   EXPECT_NE(msg.find("/plant/overrides/amplifier_bandwidth: unknown key"), std::string::npos)
       << msg;
 }
 
 TEST(PlantFactoryModelB, NonPhysicalValuesAreRejectedWithTheirPlace) {
-  const std::string gap =
-      error_of("{\"plant\": {\"model\": \"B\",\n \"overrides\": {\"clearance\": 3e-4}}}");
+  const std::string gap = error_of(
+      "{\"plant\": {\"model\": \"B\", \"params\": \"../plants/paper_b.json\",\n \"overrides\": "
+      "{\"clearance\": 3e-4}}}");
   EXPECT_NE(gap.find("must be below the air gap"), std::string::npos) << gap;
   EXPECT_NE(gap.find("t.json:"), std::string::npos) << gap;
-  const std::string range = error_of(R"({"plant": {"model": "B", "overrides": {"X0": -1}}})");
+  const std::string range = error_of(
+      R"({"plant": {"model": "B", "params": "../plants/paper_b.json", "overrides": {"X0": -1}}})");
   EXPECT_NE(range.find("/plant/overrides/X0: must be > 0"), std::string::npos) << range;
 }
 

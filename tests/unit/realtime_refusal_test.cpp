@@ -18,10 +18,11 @@
 
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/json_reader.hpp"
+#include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/realtime_policy.hpp"
 #include "daemon/rt/rt_loop.hpp"
-#include "daemon/rig/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -36,7 +37,7 @@ static_assert(levitation_permitted("can", false, true));
 static_assert(!levitation_permitted("can", false, false));
 static_assert(!levitation_permitted("", false, false));
 
-const std::string kConfig = std::string(AMBD_SOURCE_DIR) + "/config/ambd.json";
+const std::string kConfig = ambd::test::repo_path("config/ambd.json");
 
 // The sim rig under another backend's name.
 class HardwareLikeRig final : public Rig {
@@ -156,8 +157,7 @@ TEST(RealtimeRefusal, ThreadedLoopDecidesOnWhatTheSetupGranted) {
 
 TEST(RealtimeRefusal, ConfigKeyDefaultsToFalse) {
   EXPECT_FALSE(load_daemon_config(kConfig).loop.allow_non_realtime);
-  std::ifstream in(kConfig);
-  nlohmann::json j = nlohmann::json::parse(in);
+  nlohmann::json j = ambd::test::read_shipped_json("config/ambd.json");
   j["rt"]["allow_non_realtime"] = true;
   const auto path = std::filesystem::temp_directory_path() /
                     ("ambd_allow_non_realtime_" + std::to_string(getpid()) + ".json");

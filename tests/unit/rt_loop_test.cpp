@@ -11,9 +11,10 @@
 #include "allocation_counter.hpp"
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/rig/fault_injector.hpp"
-#include "daemon/rt/rt_loop.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/rt_loop.hpp"
 #include "supervisor/supervisor.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -24,7 +25,7 @@ using supervisor::State;
 
 // Everything the loop borrows, built from the daemon's default config.
 struct Bench {
-  DaemonConfig config = load_daemon_config(std::string(AMBD_SOURCE_DIR) + "/config/ambd.json");
+  DaemonConfig config = load_daemon_config(ambd::test::repo_path("config/ambd.json"));
   SimRig rig{std::move(config.plant), 1.0 / config.loop.rate_hz};
   supervisor::Supervisor supervisor{config.supervisor};
   std::unique_ptr<CommandQueue> commands = std::make_unique<CommandQueue>();

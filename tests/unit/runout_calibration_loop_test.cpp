@@ -16,9 +16,10 @@
 #include "allocation_counter.hpp"
 #include "control/controllers/compensation_control.hpp"
 #include "daemon/config/daemon_config.hpp"
-#include "daemon/rt/rt_loop.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/rt_loop.hpp"
 #include "supervisor/supervisor.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -31,7 +32,7 @@ constexpr double kPi = 3.141592653589793;
 
 struct Bench {
   explicit Bench(const std::string& config_file = "config/ambd_compound.json")
-      : config(load_daemon_config(std::string(AMBD_SOURCE_DIR) + "/" + config_file)),
+      : config(load_daemon_config(ambd::test::repo_path(config_file))),
         rig(std::move(config.plant), 1.0 / config.loop.rate_hz),
         supervisor(config.supervisor),
         loop(rig, *config.controller, supervisor, config.loop,

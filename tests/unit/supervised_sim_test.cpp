@@ -14,9 +14,9 @@
 #include "control/plant/point_mass_plant.hpp"
 #include "daemon/config/controller_factory.hpp"
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
-#include "daemon/sim/scenario.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd {
 namespace {
@@ -25,7 +25,7 @@ constexpr double kTs = 1e-4;
 
 std::unique_ptr<control::Controller> compound() {
   const config::JsonSource src =
-      config::load_json_file(daemon::resolve_repo_path("config/controllers/compound_paper_a.json"));
+      config::load_json_file(ambd::test::repo_path("config/controllers/compound_paper_a.json"));
   config::ObjectReader r(src, src.root, "");
   return config::make_controller(r, 2, kTs);
 }
@@ -135,9 +135,14 @@ TEST(SimRigDelay, TheCommandActsDelaySamplesLater) {
 std::string write_scenario(const std::string& name, const std::string& extra) {
   const auto p = std::filesystem::temp_directory_path() /
                  ("ambd_supervised_sim_" + std::to_string(getpid()) + "_" + name + ".json");
+  // In a scratch folder: the files it names are absolute.
   std::ofstream(p) << "{\"name\": \"t\", \"duration_s\": 1, \"seed\": 1,\n"
-                      "\"plant\": {\"model\": \"A\", \"initial\": {\"on_touchdown\": true}},\n"
-                      "\"controller\": \"config/controllers/pid_paper_a.json\",\n"
+                      "\"plant\": {\"model\": \"A\", \"params\": \""
+                   << ambd::test::repo_path("config/plants/paper_a.json")
+                   << "\", \"initial\": {\"on_touchdown\": true}},\n"
+                      "\"controller\": \""
+                   << ambd::test::repo_path("config/controllers/pid_paper_a.json")
+                   << "\",\n"
                       "\"windows\": []"
                    << extra << "}\n";
   return p.string();
@@ -159,7 +164,8 @@ TEST(SupervisedScenario, FaultsAndOperatorCommandsNeedASupervisor) {
   const std::string set_speed =
       ",\n\"commands\": [{\"t_s\": 0.5, \"command\": \"set_speed\", \"speed_hz\": 10}]";
   EXPECT_NE(load_error(write_scenario("s", set_speed)).find("operator command"), std::string::npos);
-  const std::string sup = ",\n\"supervisor\": \"config/supervisor/supervisor.json\"";
+  const std::string sup =
+      ",\n\"supervisor\": \"" + ambd::test::repo_path("config/supervisor/supervisor.json") + "\"";
   EXPECT_EQ(load_error(write_scenario("ok", sup + fault + set_speed.substr(0, 0))), "");
   const sim::Scenario s = sim::load_scenario(write_scenario("ok2", sup + fault));
   ASSERT_TRUE(s.supervised.has_value());
@@ -169,7 +175,8 @@ TEST(SupervisedScenario, FaultsAndOperatorCommandsNeedASupervisor) {
 }
 
 TEST(SupervisedScenario, StrictFaultParsing) {
-  const std::string sup = ",\n\"supervisor\": \"config/supervisor/supervisor.json\"";
+  const std::string sup =
+      ",\n\"supervisor\": \"" + ambd::test::repo_path("config/supervisor/supervisor.json") + "\"";
   const std::string no_axis =
       ",\n\"faults\": [{\"t_s\": 0.5, \"component\": "
       "\"displacement_sensor\", \"kind\": \"off\"}]";

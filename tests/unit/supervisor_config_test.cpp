@@ -8,8 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
 #include "supervisor/supervisor.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::config {
 namespace {
@@ -118,8 +118,7 @@ TEST(SupervisorConfigReader, ErrorsNameTheLineAndTheKey) {
 }
 
 TEST(SupervisorConfigReader, TheShippedConfigAndScheduleLoad) {
-  const JsonSource src =
-      load_json_file(daemon::resolve_repo_path("config/supervisor/supervisor.json"));
+  const JsonSource src = load_json_file(ambd::test::repo_path("config/supervisor/supervisor.json"));
   ObjectReader root(src, src.root, "");
   (void)root.string("description");
   auto section = root.object("supervisor");

@@ -10,10 +10,10 @@
 #include "control/design/loop_analysis.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/plant_factory.hpp"
-#include "daemon/config/plant_params.hpp"
-#include "daemon/sim/scenario.hpp"
 #include "daemon/config/supervisor_config.hpp"
+#include "daemon/sim/scenario.hpp"
 #include "supervisor/theta_schedule.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd {
 namespace {
@@ -23,7 +23,9 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 // arg S1(j 2 pi f) [deg], S1 = 1 / (1 + L) of the scenario's sampled loop on axis 0.
 class NotchSensitivity {
  public:
-  NotchSensitivity() : scenario_(sim::load_scenario("config/scenarios/levitation_pid.json")) {}
+  NotchSensitivity()
+      : scenario_(
+            sim::load_scenario(ambd::test::repo_path("config/scenarios/levitation_pid.json"))) {}
   double arg_deg(double speed_hz) const {
     const auto* lin = daemon::linearisable(*scenario_.plant);
     const auto* ctrl =
@@ -41,7 +43,7 @@ class NotchSensitivity {
 
 std::vector<supervisor::SchedulePoint> shipped_schedule() {
   const config::JsonSource src = config::load_json_file(
-      daemon::resolve_repo_path("config/supervisor/theta_schedule_paper_a_notch.json"));
+      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_notch.json"));
   config::ObjectReader root(src, src.root, "");
   (void)root.string("description");
   (void)root.string("source");

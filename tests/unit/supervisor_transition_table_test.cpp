@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "supervisor_harness.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd::supervisor::test {
 namespace {
@@ -327,7 +328,7 @@ TEST(SupervisorTransitionTable, CommandsWithoutARowAreRefusedAsWrongState) {
 // docs/supervisor.md carries the table between two markers, exactly as the code generates
 // it. AMBD_UPDATE_DOCS=1 rewrites the block instead of failing.
 TEST(SupervisorTransitionTable, DocsListEveryRow) {
-  const std::string path = std::string(AMBD_SOURCE_DIR) + "/docs/supervisor.md";
+  const std::string path = ambd::test::repo_path("docs/supervisor.md");
   std::ifstream file(path);
   ASSERT_TRUE(file) << path;
   std::stringstream buffer;

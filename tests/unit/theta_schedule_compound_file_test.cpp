@@ -9,11 +9,11 @@
 #include <gtest/gtest.h>
 
 #include "control/design/harmonic_stability.hpp"
-#include "daemon/sim/harmonic_analysis.hpp"
 #include "daemon/config/json_reader.hpp"
-#include "daemon/config/plant_params.hpp"
-#include "daemon/sim/scenario.hpp"
 #include "daemon/config/supervisor_config.hpp"
+#include "daemon/sim/harmonic_analysis.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd {
 namespace {
@@ -31,7 +31,7 @@ std::vector<supervisor::SchedulePoint> read(const config::JsonSource& src) {
 
 std::vector<supervisor::SchedulePoint> committed() {
   return read(config::load_json_file(
-      daemon::resolve_repo_path("config/supervisor/theta_schedule_paper_a_compound.json")));
+      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_compound.json")));
 }
 
 std::vector<supervisor::SchedulePoint> parse(const std::string& points) {
@@ -79,8 +79,8 @@ TEST(ThetaScheduleCompoundFile, ReaderRefusesMalformedAnalysisFields) {
 }
 
 TEST(ThetaScheduleCompoundFile, PointsAreTheEigenvalueScan) {
-  const daemon::HarmonicModel m = daemon::harmonic_model(sim::load_scenario(
-      daemon::resolve_repo_path("config/scenarios/paper_a_compound_200hz.json")));
+  const daemon::HarmonicModel m = daemon::harmonic_model(
+      sim::load_scenario(ambd::test::repo_path("config/scenarios/paper_a_compound_200hz.json")));
   const auto points = committed();
   control::ThetaScanOptions o;
   o.grid_deg = 10.0;
@@ -96,13 +96,13 @@ TEST(ThetaScheduleCompoundFile, PointsAreTheEigenvalueScan) {
 // computed on paper_a_compound_rc_boost_200hz.json): a stable interval at every 5 Hz from 10 to
 // 300 Hz, and its points are that controller's eigenvalue scan.
 TEST(ThetaScheduleCompoundFile, BoostedScheduleCoversTenToThreeHundredHertz) {
-  const auto points = read(config::load_json_file(daemon::resolve_repo_path(
-      "config/supervisor/theta_schedule_paper_a_compound_rc_boost.json")));
+  const auto points = read(config::load_json_file(
+      ambd::test::repo_path("config/supervisor/theta_schedule_paper_a_compound_rc_boost.json")));
   ASSERT_EQ(points.size(), 59u);
   EXPECT_DOUBLE_EQ(points.front().speed_hz, 10.0);
   EXPECT_DOUBLE_EQ(points.back().speed_hz, 300.0);
   const daemon::HarmonicModel m = daemon::harmonic_model(sim::load_scenario(
-      daemon::resolve_repo_path("config/scenarios/paper_a_compound_rc_boost_200hz.json")));
+      ambd::test::repo_path("config/scenarios/paper_a_compound_rc_boost_200hz.json")));
   EXPECT_NE(m.design.rc_params.low_boost, 1.0);
   control::ThetaScanOptions o;
   o.grid_deg = 10.0;
