@@ -116,11 +116,12 @@ ambd="$root/usr/bin/ambd"
 if strings "$ambd" | grep -F "$src" | grep -vE '\.(cpp|hpp|h)$' >"$tmp/tree_strings"; then
   cat "$tmp/tree_strings"; fail "the binary carries source-tree paths other than assert file names"
 fi
+# (&&: set -e does not hold inside a subshell on the left of ||.)
 (
-  cd "$tmp/elsewhere"
-  "$ambd" check-config "$root/etc/ambd/ambd.json"
-  "$ambd" check-config "$root/usr/share/ambd/ambd_compound.json"
-  "$ambd" simulate "$root/usr/share/ambd/scenarios/levitation_pid.json" --quiet --out report.json
+  cd "$tmp/elsewhere" &&
+    "$ambd" check-config "$root/etc/ambd/ambd.json" &&
+    "$ambd" check-config "$root/usr/share/ambd/ambd_compound.json" &&
+    "$ambd" simulate "$root/usr/share/ambd/scenarios/levitation_pid.json" --quiet --out report.json
 ) >"$tmp/run.log" 2>&1 || { cat "$tmp/run.log"; fail "the installed binary on the installed configs"; }
 cat "$tmp/run.log"
 # And the installed config reads its own folder's files, not the source tree's: without its
