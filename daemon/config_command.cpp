@@ -95,12 +95,12 @@ void write_section(std::ostringstream& md, const std::string& name,
 
 std::string effective_config_text(const std::string& path) {
   nlohmann::ordered_json effective;
-  (void)load_daemon_config(config::resolve_repo_path(path), &effective);
+  (void)load_daemon_config(path, &effective);
   return effective.dump(2) + "\n";
 }
 
-std::string schema_markdown(const std::string& source_dir) {
-  const fs::path config_dir = fs::path(source_dir) / "config";
+std::string schema_markdown(const std::string& config_dir_path) {
+  const fs::path config_dir(config_dir_path);
   const config::SchemaRecording recording;
   std::vector<std::string> read;
   std::optional<DaemonConfig> script_config;  // the operator scripts' plant and controller

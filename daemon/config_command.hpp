@@ -13,6 +13,6 @@ namespace ambd::daemon {
 /// docs/config.md: loads every shipped daemon config, scenario and operator script under
 /// source_dir/config with the readers recording the keys they ask for, and writes them as
 /// one Markdown table per section (type, default, allowed values).
-[[nodiscard]] std::string schema_markdown(const std::string& source_dir);
+[[nodiscard]] std::string schema_markdown(const std::string& config_dir);
 
 }  // namespace ambd::daemon

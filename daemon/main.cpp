@@ -103,9 +103,8 @@ int analyze_harmonic(const std::string& scenario_path, double speed_hz, const Ha
 }
 
 int check_config(const std::string& path) {
-  const std::string resolved = ambd::daemon::resolve_repo_path(path);
-  const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(resolved);
-  std::cerr << "<6>ambd: " << resolved << ": ok (" << c.plant->axes() << " axes, " << c.loop.rate_hz
+  const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(path);
+  std::cerr << "<6>ambd: " << path << ": ok (" << c.plant->axes() << " axes, " << c.loop.rate_hz
             << " Hz)\n";
   return 0;
 }
@@ -185,8 +184,14 @@ int main(int argc, char** argv) {
   CLI::Option* schema_opt = config_cmd->add_flag(
       "--schema", print_schema,
       "print docs/config.md: every key the readers ask for in the shipped files");
+  std::string schema_config_dir = "config";
+  config_cmd
+      ->add_option("--config-dir", schema_config_dir,
+                   "with --schema: the folder of the shipped files (default: config, the "
+                   "repository's, from its root)")
+      ->needs(schema_opt);
   effective_opt->excludes(schema_opt);
-  config_cmd->require_option(1);
+  config_cmd->require_option(1, 2);
 
   try {
     app.parse(argc, argv);
@@ -205,7 +210,7 @@ int main(int argc, char** argv) {
     if (*analyze_cmd) return analyze(scenario_path, analyze_speed_hz);
     if (*check_cmd) return check_config(check_path);
     if (*config_cmd && print_schema) {
-      std::cout << ambd::daemon::schema_markdown(AMBD_SOURCE_DIR);
+      std::cout << ambd::daemon::schema_markdown(schema_config_dir);
       return 0;
     }
     if (*config_cmd) {

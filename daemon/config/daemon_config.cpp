@@ -38,9 +38,8 @@ DaemonConfig load_daemon_config(const std::string& path, nlohmann::ordered_json*
 
   ObjectReader plant_section = root.object("plant");
   c.plant = make_plant(plant_section, nullptr, c.seed, period_s);
-  const nlohmann::json& plant_json = plant_section.value();
-  const double clearance_m = plant_param(plant_json, "clearance");
-  const double amplifier_limit_A = plant_param(plant_json, "current_limit");
+  const double clearance_m = plant_param(plant_section, "clearance");
+  const double amplifier_limit_A = plant_param(plant_section, "current_limit");
 
   c.controller = config::read_controller_value(root, c.plant->axes(), period_s);
   c.supervisor = config::read_supervisor_value(root, c.plant->axes(), clearance_m);

@@ -20,7 +20,8 @@
 
 namespace ambd::daemon {
 
-/// The default config path (relative to the repository root or the working directory).
+/// The default config path, relative to the working directory (the repository root in a
+/// checkout; the package's unit passes --config /etc/ambd/ambd.json).
 inline constexpr const char* kDefaultConfigFile = "config/ambd.json";
 
 struct DaemonConfig {

@@ -199,9 +199,10 @@ JsonSource load_json_file(const std::string& path) {
   return parse_json(text.str(), path);
 }
 
-std::string resolve_repo_path(const std::string& path) {
-  if (path.empty() || path.front() == '/' || std::filesystem::exists(path)) return path;
-  return std::string(AMBD_SOURCE_DIR) + "/" + path;
+std::string resolve_config_path(const JsonSource& from, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.empty() || p.is_absolute()) return path;
+  return (std::filesystem::path(from.name).parent_path() / p).string();
 }
 
 ObjectReader::ObjectReader(const JsonSource& source, const nlohmann::json& value,
@@ -356,6 +357,13 @@ std::string ObjectReader::string(std::string_view key) {
   return v.get<std::string>();
 }
 
+std::string ObjectReader::file_path(std::string_view key) {
+  const std::string resolved = resolve_config_path(*source_, string(key));
+  // The effective config names the file absolutely: it is valid wherever it is written.
+  put(key, std::filesystem::absolute(resolved).lexically_normal().string());
+  return resolved;
+}
+
 std::string ObjectReader::string(std::string_view key, std::string fallback) {
   note(key, "string", "", in_quotes(fallback), true);
   if (has(key)) return string(key);
@@ -405,7 +413,7 @@ ObjectReader ObjectReader::object_or_file(std::string_view key, std::string_view
   if (v.is_object()) return child(v, key);
   if (!v.is_string()) fail(key, "must be an object or the path of a file, got " + describe(v));
   auto file =
-      std::make_shared<const JsonSource>(load_json_file(resolve_repo_path(v.get<std::string>())));
+      std::make_shared<const JsonSource>(load_json_file(resolve_config_path(*source_, v.get<std::string>())));
   if (wrapper.empty()) {
     ObjectReader section(*file, file->root, "");
     section.owned_source_ = std::move(file);

@@ -36,9 +36,12 @@ JsonSource parse_json(std::string_view text, std::string name);
 /// Reads and parses a file; a missing file throws ConfigError.
 JsonSource load_json_file(const std::string& path);
 
-/// A path as written in a config, scenario or on the command line: absolute, relative to the
-/// working directory if it exists there, else relative to the repository root (AMBD_SOURCE_DIR).
-[[nodiscard]] std::string resolve_repo_path(const std::string& path);
+/// A path written inside a config or scenario file (from): as written if absolute, else
+/// relative to the folder of that file (from.name), so that a config finds the files it names
+/// wherever it is installed and whatever the working directory. Text parsed from memory has
+/// no folder: its relative paths stay relative to the working directory. Paths given on the
+/// command line are used as given (relative to the working directory).
+[[nodiscard]] std::string resolve_config_path(const JsonSource& from, const std::string& path);
 
 /// Inclusive numeric range.
 struct Range {
@@ -113,9 +116,12 @@ class ObjectReader {
   /// An optional section whose absence means its defaults: absent, a reader of an empty
   /// object (so the defaults are documented and written out all the same).
   [[nodiscard]] ObjectReader object_or_empty(std::string_view key);
-  /// A section written inline or as the path of a JSON file (resolve_repo_path) holding it;
+  /// A section written inline or as the path of a JSON file (resolve_config_path: relative to this file) holding it;
   /// with wrapper non-empty the file is {"description", wrapper: {...}} and the section is
   /// its wrapper member. The reader keeps the file it loaded alive.
+  /// A required string naming a file, resolved against this reader's file (resolve_config_path);
+  /// the effective config gets it absolute.
+  [[nodiscard]] std::string file_path(std::string_view key);
   [[nodiscard]] ObjectReader object_or_file(std::string_view key, std::string_view wrapper = {});
   [[nodiscard]] ArrayReader array(std::string_view key);
   /// The raw value (for sections read elsewhere); marks the key used.

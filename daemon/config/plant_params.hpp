@@ -32,7 +32,7 @@ struct PlantParamSet {
   [[nodiscard]] double at(std::string_view key) const;
 };
 
-using config::resolve_repo_path;
+using config::resolve_config_path;
 
 /// Loads {"model": model, "description": "...", "params": {key: {"value", "unit", "source"}}}.
 /// Every key of specs is required, with its exact unit and a non-empty source; with

@@ -41,7 +41,7 @@ supervisor::CompensationParts read_parts(ObjectReader& r, supervisor::Compensati
 
 std::vector<supervisor::SchedulePoint> read_schedule_value(ObjectReader& comp) {
   if (comp.value().at("theta_schedule").is_string()) {
-    const std::string path = daemon::resolve_repo_path(comp.string("theta_schedule"));
+    const std::string path = comp.file_path("theta_schedule");
     const JsonSource file = load_json_file(path);
     ObjectReader root(file, file.root, "");
     (void)root.string("description", "");

@@ -54,7 +54,7 @@ double Scenario::speed_hz_at(double t_s) const noexcept {
 }
 
 Scenario load_scenario(const std::string& path) {
-  const config::JsonSource src = config::load_json_file(daemon::resolve_repo_path(path));
+  const config::JsonSource src = config::load_json_file(path);
   ObjectReader root(src, src.root, "");
   root.schema_section("scenario");
   Scenario s;
@@ -98,7 +98,7 @@ Scenario load_scenario(const std::string& path) {
   }
 
   if (root.has("supervisor")) {
-    const double clearance_m = daemon::plant_param(plant_section.value(), "clearance");
+    const double clearance_m = daemon::plant_param(plant_section, "clearance");
     SupervisedSetup setup;
     setup.config = config::read_supervisor_value(root, s.plant->axes(), clearance_m);
     try {
@@ -108,7 +108,7 @@ Scenario load_scenario(const std::string& path) {
     }
     setup.loop.rate_hz = s.control_rate_hz;
     config::read_limiter_and_sanity(
-        root, daemon::plant_param(plant_section.value(), "current_limit"), clearance_m, setup.loop);
+        root, daemon::plant_param(plant_section, "current_limit"), clearance_m, setup.loop);
     setup.motor_accel_hz_per_s = setup.config.speed.max_accel_hz_per_s;
     ObjectReader rig = root.object_or_empty("sim_rig");
     setup.motor_accel_hz_per_s =

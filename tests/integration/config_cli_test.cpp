@@ -15,7 +15,7 @@ namespace {
 class EffectiveConfig : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(EffectiveConfig, FillsEveryDefaultAndLoadsToTheSameConfig) {
-  const CliRun first = run_ambd(std::string("config --effective ") + GetParam());
+  const CliRun first = run_ambd("config --effective " + repo_path(GetParam()));
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const nlohmann::json effective = nlohmann::json::parse(first.output);
   // Defaults the shipped file leaves out are written, sections inline.
@@ -43,7 +43,7 @@ INSTANTIATE_TEST_SUITE_P(ShippedConfigs, EffectiveConfig,
                          ::testing::Values("config/ambd.json", "config/ambd_compound.json"));
 
 TEST(ConfigCli, OldKeysFailNamingTheNewOne) {
-  nlohmann::json config = read_json_file(repo_path("config/ambd.json"));
+  nlohmann::json config = read_shipped_json("config/ambd.json");
   config["rt"]["rate_hz"] = 10000;
   const auto path = scratch_path("ambd_config_cli", "old_rate.json");
   write_json_file(path, config);
@@ -57,7 +57,7 @@ TEST(ConfigCli, OldKeysFailNamingTheNewOne) {
 }
 
 TEST(ConfigCli, SchemaIsTheCommittedPage) {
-  const CliRun r = run_ambd("config --schema");
+  const CliRun r = run_ambd("config --schema --config-dir " + repo_path("config"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream in(repo_path("docs/config.md"));
   const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -18,6 +18,7 @@
 #include "daemon/config/plant_params.hpp"
 #include "daemon/rig/sim_rig.hpp"
 #include "daemon/sim/scenario.hpp"
+#include "tests/repo_path.hpp"
 
 namespace ambd {
 namespace {
@@ -26,7 +27,7 @@ constexpr double kTs = 1e-4;
 
 std::unique_ptr<control::Controller> compound() {
   const config::JsonSource src =
-      config::load_json_file(daemon::resolve_repo_path("config/controllers/compound_paper_a.json"));
+      config::load_json_file(ambd::test::repo_path("config/controllers/compound_paper_a.json"));
   config::ObjectReader r(src, src.root, "");
   return config::make_controller(r, 2, kTs);
 }
@@ -136,9 +137,14 @@ TEST(SimRigDelay, TheCommandActsDelaySamplesLater) {
 std::string write_scenario(const std::string& name, const std::string& extra) {
   const auto p = std::filesystem::temp_directory_path() /
                  ("ambd_supervised_sim_" + std::to_string(getpid()) + "_" + name + ".json");
+  // In a scratch folder: the files it names are absolute.
   std::ofstream(p) << "{\"name\": \"t\", \"duration_s\": 1, \"seed\": 1,\n"
-                      "\"plant\": {\"model\": \"A\", \"initial\": {\"on_touchdown\": true}},\n"
-                      "\"controller\": \"config/controllers/pid_paper_a.json\",\n"
+                      "\"plant\": {\"model\": \"A\", \"params\": \""
+                   << ambd::test::repo_path("config/plants/paper_a.json")
+                   << "\", \"initial\": {\"on_touchdown\": true}},\n"
+                      "\"controller\": \""
+                   << ambd::test::repo_path("config/controllers/pid_paper_a.json")
+                   << "\",\n"
                       "\"windows\": []"
                    << extra << "}\n";
   return p.string();
@@ -161,7 +167,8 @@ TEST(SupervisedScenario, FaultsAndOperatorCommandsNeedASupervisor) {
   const std::string set_speed =
       ",\n\"commands\": [{\"t_s\": 0.5, \"command\": \"set_speed\", \"speed_hz\": 10}]";
   EXPECT_NE(load_error(write_scenario("s", set_speed)).find("operator command"), std::string::npos);
-  const std::string sup = ",\n\"supervisor\": \"config/supervisor/supervisor.json\"";
+  const std::string sup =
+      ",\n\"supervisor\": \"" + ambd::test::repo_path("config/supervisor/supervisor.json") + "\"";
   EXPECT_EQ(load_error(write_scenario("ok", sup + fault + set_speed.substr(0, 0))), "");
   const sim::Scenario s = sim::load_scenario(write_scenario("ok2", sup + fault));
   ASSERT_TRUE(s.supervised.has_value());
@@ -172,7 +179,8 @@ TEST(SupervisedScenario, FaultsAndOperatorCommandsNeedASupervisor) {
 
 // A file of the older schema fails naming the key that replaced its own (docs/config.md).
 TEST(SupervisedScenario, OldKeysAreRefusedNamingTheNewOnes) {
-  const std::string sup = ",\n\"supervisor\": \"config/supervisor/supervisor.json\"";
+  const std::string sup =
+      ",\n\"supervisor\": \"" + ambd::test::repo_path("config/supervisor/supervisor.json") + "\"";
   EXPECT_NE(load_error(write_scenario("old_loop", sup + ",\n\"loop\": {\"stuck_samples\": 0}"))
                 .find("/loop/stuck_samples: `loop.stuck_samples` is now `sanity.stuck_samples`"),
             std::string::npos);
@@ -183,11 +191,13 @@ TEST(SupervisedScenario, OldKeysAreRefusedNamingTheNewOnes) {
                 .find("`faults` is now `fault_injection.faults`"),
             std::string::npos);
   // The daemon config's old rate key, and a plant parameter by its old, unitless name.
+  const std::string paper_a = ambd::test::repo_path("config/plants/paper_a.json");
   auto daemon_error = [](const std::string& name, const std::string& extra) {
     const auto p = std::filesystem::temp_directory_path() /
                    ("ambd_supervised_sim_" + std::to_string(getpid()) + "_" + name + ".json");
-    std::ofstream(p) << "{\"controller\": \"config/controllers/pid_paper_a.json\", " << extra
-                     << "}\n";
+    std::ofstream(p) << "{\"controller\": \""
+                     << ambd::test::repo_path("config/controllers/pid_paper_a.json") << "\", "
+                     << extra << "}\n";
     try {
       (void)daemon::load_daemon_config(p.string());
     } catch (const config::ConfigError& e) {
@@ -195,15 +205,15 @@ TEST(SupervisedScenario, OldKeysAreRefusedNamingTheNewOnes) {
     }
     return std::string();
   };
-  EXPECT_NE(daemon_error("old_rate", "\"plant\": {\"model\": \"A\"}, \"rt\": {\"rate_hz\": 5000}")
+  EXPECT_NE(daemon_error("old_rate", "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a + "\"}, \"rt\": {\"rate_hz\": 5000}")
                 .find("`rt.rate_hz` is now `control_rate_hz`"),
             std::string::npos);
   EXPECT_NE(daemon_error("old_param",
-                         "\"plant\": {\"model\": \"A\", \"overrides\": {\"eccentricity\": 1e-6}}")
+                         "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a + "\", \"overrides\": {\"eccentricity\": 1e-6}}")
                 .find("`plant.overrides.eccentricity` is now `eccentricity_m`"),
             std::string::npos);
   EXPECT_EQ(daemon_error("new_names",
-                         "\"plant\": {\"model\": \"A\", \"overrides\": "
+                         "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a + "\", \"overrides\": "
                          "{\"eccentricity_m\": 1e-6}}, \"control_rate_hz\": 5000"),
             "");
   // The new names load, and say what they set.
@@ -221,7 +231,8 @@ TEST(SupervisedScenario, OldKeysAreRefusedNamingTheNewOnes) {
 }
 
 TEST(SupervisedScenario, StrictFaultParsing) {
-  const std::string sup = ",\n\"supervisor\": \"config/supervisor/supervisor.json\"";
+  const std::string sup =
+      ",\n\"supervisor\": \"" + ambd::test::repo_path("config/supervisor/supervisor.json") + "\"";
   const std::string no_axis =
       ",\n\"fault_injection\": {\"enabled\": true, \"faults\": [{\"t_s\": 0.5, \"component\": "
       "\"displacement_sensor\", \"kind\": \"off\"}]}";
