@@ -20,9 +20,10 @@
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/operator_script.hpp"
 #include "daemon/config/plant_params.hpp"
+#include "daemon/records/event_log.hpp"
 #include "daemon/records/records.hpp"
-#include "daemon/rt/rt_loop.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/rt_loop.hpp"
 #include "daemon/systemd_notify.hpp"
 #include "supervisor/supervisor.hpp"
 
@@ -49,22 +50,6 @@ std::string fixed(double v, int decimals) {
 
 std::string us(double s) {
   return std::to_string(static_cast<long>(s * 1e6 + 0.5)) + " us";
-}
-
-const char* notice_text(LoopNotice n) {
-  switch (n) {
-    case LoopNotice::kNone:
-      return "none";
-    case LoopNotice::kNonFiniteCommand:
-      return "non-finite current command zeroed";
-    case LoopNotice::kRigReadFailed:
-      return "rig read failed";
-    case LoopNotice::kRigWriteFailed:
-      return "rig write failed";
-    case LoopNotice::kOverrun:
-      return "overrun";
-  }
-  return "?";
 }
 
 // The main thread's side of the event queue: one log line per event.
@@ -101,7 +86,7 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
     case LoopEvent::Kind::kNotice:
       // Overruns can come in bursts on a loaded machine: log the first few, count the rest.
       if (e.notice == LoopNotice::kOverrun && ++overruns_logged > 10) return;
-      log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + notice_text(e.notice) +
+      log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + std::string(to_string(e.notice)) +
                         (e.notice == LoopNotice::kOverrun ? " by " + us(e.value) : ""));
       return;
   }
@@ -145,9 +130,9 @@ int run_daemon(const RunOptions& options) {
           : load_operator_script(
                 options.script_path, *cfg.plant,
                 dynamic_cast<const control::CompensationControl*>(cfg.controller.get()));
-  const bool script_levitates =
-      std::any_of(script.begin(), script.end(),
-                  [](const config::TimedCommand& c) { return c.kind == config::CommandKind::kLevitate; });
+  const bool script_levitates = std::any_of(
+      script.begin(), script.end(),
+      [](const config::TimedCommand& c) { return c.kind == config::CommandKind::kLevitate; });
   std::size_t next_script_command = 0;
 
   // The rotor's calibrated runout, if it was calibrated before (a corrupt or mismatched file
@@ -240,6 +225,18 @@ int run_daemon(const RunOptions& options) {
     }
   };
 
+  // Everything the loop has sent since the last call: events, telemetry, the newest status.
+  auto drain_channels = [&] {
+    LoopEvent e;
+    while (events->try_pop(e)) {
+      log_event(e, overruns_logged);
+      drain_event(e);
+    }
+    TelemetryRecord rec;
+    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
+    (void)status_box->try_read(status);
+  };
+
   auto begin_shutdown = [&](const std::string& why) {
     shutting_down = true;
     shutdown_at = Clock::now();
@@ -254,14 +251,7 @@ int run_daemon(const RunOptions& options) {
   for (;;) {
     const int sig = sigtimedwait(&signals, nullptr, &poll);
     const int wait_errno = errno;  // before anything below (logging, sd_notify) can change it
-    LoopEvent e;
-    while (events->try_pop(e)) {
-      log_event(e, overruns_logged);
-      drain_event(e);
-    }
-    TelemetryRecord rec;
-    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
-    (void)status_box->try_read(status);
+    drain_channels();
     records.after_batch(status);
     service.update(seconds_since(started), status);
 
@@ -309,14 +299,7 @@ int run_daemon(const RunOptions& options) {
   service.stopping(exit_code == 0 ? "exit" : "forced exit");
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out
-  LoopEvent e;
-  while (events->try_pop(e)) {
-    log_event(e, overruns_logged);
-    drain_event(e);
-  }
-  TelemetryRecord rec;
-  while (telemetry->try_pop(rec)) records.on_telemetry(rec);
-  (void)status_box->try_read(status);
+  drain_channels();
   records.finish(status, exit_code);
   log(kInfo, "stopped: " + status_line(status));
   log(kInfo, exit_code == 0 ? "exit 0" : "exit " + std::to_string(exit_code));

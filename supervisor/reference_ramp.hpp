@@ -1,7 +1,9 @@
 #pragma once
 // A linear ramp of the position reference between two points, per axis: the levitation
-// (touchdown position -> centre) and the landing (present reference -> touchdown position).
+// (touchdown position -> centre) and the landing (present reference -> touchdown position),
+// for the supervisor and for the plain simulator's levitate/land commands.
 #include <algorithm>
+#include <cstddef>
 
 #include "control/dsp/axes.hpp"
 #include "supervisor/clock.hpp"
@@ -16,6 +18,13 @@ class ReferenceRamp {
     to_m_ = to_m;
     t0_s_ = t0_s;
     duration_s_ = duration_s;
+  }
+
+  /// One axis held at value_m at both ends (a static reference on it, ramp or not), until the
+  /// next start().
+  void hold_axis(std::size_t axis, double value_m) noexcept {
+    from_m_[axis] = value_m;
+    to_m_[axis] = value_m;
   }
 
   /// Real-time safe: the reference at now_s (from before t0, to after t0 + duration).

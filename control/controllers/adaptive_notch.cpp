@@ -88,15 +88,16 @@ AdaptiveNotchOutput AdaptiveNotch::step(double u1, double u2, double omega_rad_s
 bool AdaptiveNotch::set_theta(double theta_rad) noexcept {
   AdaptiveNotchParams p = params_;
   p.theta_rad = theta_rad;
-  if (!adaptive_notch_problem(p).empty()) return false;
-  params_ = p;
-  update_gain();
-  return true;
+  return adopt(p);
 }
 
 bool AdaptiveNotch::set_eps(double eps_rad_s) noexcept {
   AdaptiveNotchParams p = params_;
   p.eps_rad_s = eps_rad_s;
+  return adopt(p);
+}
+
+bool AdaptiveNotch::adopt(const AdaptiveNotchParams& p) noexcept {
   if (!adaptive_notch_problem(p).empty()) return false;
   params_ = p;
   update_gain();

@@ -137,6 +137,9 @@ class AdaptiveNotch {
 
  private:
   void update_gain() noexcept;
+  /// Takes p if adaptive_notch_problem finds nothing wrong with it (state kept), else keeps the
+  /// present parameters and returns false.
+  bool adopt(const AdaptiveNotchParams& p) noexcept;
 
   AdaptiveNotchParams params_;
   std::complex<double> kappa_{0.0, 0.0};

@@ -5,18 +5,13 @@
 #include <numbers>
 
 #include "control/controllers/adaptive_notch.hpp"
+#include "control/design/format_text.hpp"
 #include "control/design/harmonic_stability.hpp"
 
 namespace ambd::control {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-
-std::string format(const char* fmt, auto... args) {
-  char line[320];
-  std::snprintf(line, sizeof line, fmt, args...);
-  return line;
-}
 
 GainChangeVerdict refuse(GainChangeVerdict v, const char* condition, double margin,
                          std::string reason) {
@@ -61,11 +56,11 @@ GainChangeVerdict validate_gain_change(const SampledAxisPlant& plant, const Harm
     const double k = d.rc_params.gain_A_per_A;
     if (limits.gain_bound_decides && k > allowed) {
       return refuse(v, "(32)", allowed / k,
-                    format("(32): K_rc %.5g A/A exceeds the sampled small-gain bound %.5g A/A "
-                           "(x %.2f allowed) at %.1f Hz by %.0f %% (binding near %.0f Hz)",
-                           k, rc.bound_small_gain, limits.max_gain_fraction, speed_hz,
-                           100.0 * (k / allowed - 1.0),
-                           rc.bound_small_gain_rad_s / (2.0 * std::numbers::pi)));
+                    format_text("(32): K_rc %.5g A/A exceeds the sampled small-gain bound %.5g A/A "
+                                "(x %.2f allowed) at %.1f Hz by %.0f %% (binding near %.0f Hz)",
+                                k, rc.bound_small_gain, limits.max_gain_fraction, speed_hz,
+                                100.0 * (k / allowed - 1.0),
+                                rc.bound_small_gain_rad_s / (2.0 * std::numbers::pi)));
     }
   }
 
@@ -75,10 +70,10 @@ GainChangeVerdict validate_gain_change(const SampledAxisPlant& plant, const Harm
   if (!(v.spectral_radius < 1.0)) {
     return refuse(
         v, "eigenvalues", 1.0 - v.spectral_radius,
-        format("eigenvalues: max |lambda| = %.9f >= 1 at %.1f Hz with theta %.1f deg, "
-               "eps %.3g rad/s, K_rc %.5g A/A (condition (36) first-order margin %.1f deg)",
-               v.spectral_radius, speed_hz, d.theta_rad * kDeg, d.eps_rad_s,
-               d.rc_params.gain_A_per_A, v.first_order_margin_deg));
+        format_text("eigenvalues: max |lambda| = %.9f >= 1 at %.1f Hz with theta %.1f deg, "
+                    "eps %.3g rad/s, K_rc %.5g A/A (condition (36) first-order margin %.1f deg)",
+                    v.spectral_radius, speed_hz, d.theta_rad * kDeg, d.eps_rad_s,
+                    d.rc_params.gain_A_per_A, v.first_order_margin_deg));
   }
   if (d.anf && limits.theta_margin_deg > 0.0) {
     for (double side : {-1.0, 1.0}) {
@@ -87,15 +82,15 @@ GainChangeVerdict validate_gain_change(const SampledAxisPlant& plant, const Harm
       if (!(r < 1.0)) {
         return refuse(
             v, "theta margin", 1.0 - r,
-            format("theta margin: theta %.1f deg is stable at %.1f Hz but %.1f deg is "
-                   "not (max |lambda| %.9f): less than %.1f deg from the edge",
-                   d.theta_rad * kDeg, speed_hz, theta * kDeg, r, limits.theta_margin_deg));
+            format_text("theta margin: theta %.1f deg is stable at %.1f Hz but %.1f deg is "
+                        "not (max |lambda| %.9f): less than %.1f deg from the edge",
+                        d.theta_rad * kDeg, speed_hz, theta * kDeg, r, limits.theta_margin_deg));
       }
     }
   }
   v.accepted = true;
   v.margin = v.first_order_margin_deg;
-  v.reason = format(
+  v.reason = format_text(
       "accepted at %.1f Hz: max |lambda| %.9f, K_rc %.5g A/A of bound %.5g A/A, "
       "(36) first-order margin %.1f deg",
       speed_hz, v.spectral_radius, d.rc_params.gain_A_per_A, v.gain_bound_A_per_A,

@@ -19,19 +19,20 @@ namespace {
 using cd = std::complex<double>;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// The state the axis's input drives directly: the amplifier's coil current.
-Eigen::Index driven_state(const plant::LinearModel& m, Eigen::Index axis) {
+}  // namespace
+
+Eigen::Index driven_state(const plant::LinearModel& m, Eigen::Index input, const char* who) {
   Eigen::Index found = -1;
   for (Eigen::Index s = 0; s < m.b.rows(); ++s) {
-    if (m.b(s, axis) == 0.0) continue;
-    if (found >= 0) throw std::invalid_argument("sample_axis_plant: input drives several states");
+    if (m.b(s, input) == 0.0) continue;
+    if (found >= 0) {
+      throw std::invalid_argument(std::string(who) + ": an input drives several states");
+    }
     found = s;
   }
-  if (found < 0) throw std::invalid_argument("sample_axis_plant: input drives no state");
+  if (found < 0) throw std::invalid_argument(std::string(who) + ": an input drives no state");
   return found;
 }
-
-}  // namespace
 
 SampledAxisPlant sample_axis_plant(const plant::LinearModel& m, std::size_t axis, double ts_s) {
   const auto ax = static_cast<Eigen::Index>(axis);
@@ -39,7 +40,7 @@ SampledAxisPlant sample_axis_plant(const plant::LinearModel& m, std::size_t axis
     throw std::invalid_argument("sample_axis_plant: axis out of range");
   }
   const Eigen::Index n = m.a.rows();
-  const Eigen::Index current = driven_state(m, ax);
+  const Eigen::Index current = driven_state(m, ax, "sample_axis_plant");
   // States reachable from the current through A's graph.
   std::vector<bool> reach(static_cast<std::size_t>(n), false);
   std::vector<Eigen::Index> stack{current};

@@ -9,10 +9,10 @@
 // two-plane rotor (model C: modal_reduction.hpp, whose conical channel has complex coefficients
 // from the gyroscopic coupling; the plant channel is complex for that), and every per-axis part
 // (PID, RC filters, G_cm) has real coefficients, so it acts on c as on each axis; the notch
-// (control/controllers/adaptive_notch.hpp) and the feed-forward of the target (a complex gain on the plane's
-// phasor, compound_controller.hpp) are complex-linear in c. The plane is then ONE complex linear
-// system c_{k+1} = A c_k of the size of one axis, and the real two-axis loop's eigenvalues are
-// those of A and their conjugates: same spectral radius, half the dimension.
+// (control/controllers/adaptive_notch.hpp) and the feed-forward of the target (a complex gain on
+// the plane's phasor, compound_controller.hpp) are complex-linear in c. The plane is then ONE
+// complex linear system c_{k+1} = A c_k of the size of one axis, and the real two-axis loop's
+// eigenvalues are those of A and their conjugates: same spectral radius, half the dimension.
 //
 // One period, as CompoundController::step runs it (d the sensed displacement, runout left out: it
 // is an input, not a dynamic):
@@ -48,11 +48,11 @@
 
 #include <Eigen/Core>
 
-#include "control/dsp/biquad.hpp"
 #include "control/controllers/pid.hpp"
-#include "control/plant/linear_model.hpp"
 #include "control/controllers/repetitive_controller.hpp"
 #include "control/controllers/stiffness_compensation.hpp"
+#include "control/dsp/biquad.hpp"
+#include "control/plant/linear_model.hpp"
 
 namespace ambd::control {
 
@@ -207,6 +207,11 @@ class PlaneClosedLoop {
   Eigen::Index i_plant_ = 0, n_plant_ = 0, i_delay_ = 0, i_pid_ = 0, i_notch_ = -1, i_osc_ = -1,
                i_rc_in_ = -1, i_modes_ = -1, i_rc_out_ = -1;
 };
+
+/// The one state that input `input` of m drives directly: its amplifier's coil current. Throws
+/// std::invalid_argument "<who>: an input drives several states" (or "no state").
+[[nodiscard]] Eigen::Index driven_state(const plant::LinearModel& m, Eigen::Index input,
+                                        const char* who);
 
 /// Balances a in place (Parlett-Reinsch, powers of two): a <- S^-1 a S with S = diag(the
 /// returned scale factors).

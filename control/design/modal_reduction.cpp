@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include <Eigen/LU>
 
 #include "control/controllers/compound_controller.hpp"
+#include "control/design/format_text.hpp"
 
 namespace ambd::control {
 namespace {
@@ -19,24 +19,6 @@ constexpr cd kJ{0.0, 1.0};
 
 double sign_of(RotorMode mode) {
   return mode == RotorMode::kTranslational ? 1.0 : -1.0;
-}
-
-std::string fmt(const char* f, double v) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-// The state each axis's input drives (its amplifier current).
-Eigen::Index current_state(const plant::LinearModel& m, Eigen::Index axis) {
-  Eigen::Index found = -1;
-  for (Eigen::Index s = 0; s < m.b.rows(); ++s) {
-    if (m.b(s, axis) == 0.0) continue;
-    if (found >= 0) throw std::invalid_argument("modal reduction: an input drives several states");
-    found = s;
-  }
-  if (found < 0) throw std::invalid_argument("modal reduction: an input drives no state");
-  return found;
 }
 
 // The real model seen through a mode's inputs and outputs (x and y).
@@ -56,8 +38,8 @@ ModalView view(const plant::LinearModel& m, RotorMode mode) {
   v.c_y = 0.5 * (m.c.row(1) + s * m.c.row(3));
   auto current = [&](Eigen::Index a, Eigen::Index b) {
     Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
-    r(current_state(m, a)) += 0.5;
-    r(current_state(m, b)) += 0.5 * s;
+    r(driven_state(m, a, "modal reduction")) += 0.5;
+    r(driven_state(m, b, "modal reduction")) += 0.5 * s;
     return r;
   };
   v.i_x = current(0, 2);
@@ -164,13 +146,13 @@ ModalChannel modal_channel(const plant::LinearModel& m, RotorMode mode) {
   if (!(out.off_mode_coupling <= kExact)) {
     throw std::invalid_argument(
         "modal reduction: the " + name + " inputs move the other mode's coordinate (relative " +
-        fmt("%.2g", out.off_mode_coupling) +
+        format_text("%.2g", out.off_mode_coupling) +
         "): the two bearing planes are not mirror-symmetric (bearings or sensors differ)");
   }
   if (!(out.reproduction_error <= kExact)) {
     throw std::invalid_argument("modal reduction: the " + name +
                                 " mode is not one complex channel in x + j y (relative error " +
-                                fmt("%.2g", out.reproduction_error) +
+                                format_text("%.2g", out.reproduction_error) +
                                 "): the rotor is not rotationally symmetric");
   }
   if (2 * (r.dimension + other.dimension) != n) {

@@ -36,7 +36,7 @@ void FirstOrderSection::settle(double x) noexcept {
 }
 
 FirstOrderLowPass::FirstOrderLowPass(double corner_rad_s, double ts_s, FirstOrderMethod method)
-    : corner_rad_s_(corner_rad_s), ts_s_(ts_s), method_(method) {
+    : DesignedFirstOrder(ts_s), corner_rad_s_(corner_rad_s), method_(method) {
   if (!positive_finite(corner_rad_s) || !positive_finite(ts_s)) {
     throw std::invalid_argument("FirstOrderLowPass: corner and Ts must be finite and > 0");
   }
@@ -59,12 +59,8 @@ FirstOrderLowPass::FirstOrderLowPass(double corner_rad_s, double ts_s, FirstOrde
   }
 }
 
-std::complex<double> FirstOrderLowPass::frequency_response(double omega_rad_s) const noexcept {
-  return section_.evaluate(std::polar(1.0, omega_rad_s * ts_s_));
-}
-
 LeadLag::LeadLag(double zero_rad_s, double pole_rad_s, double ts_s)
-    : zero_rad_s_(zero_rad_s), pole_rad_s_(pole_rad_s), ts_s_(ts_s) {
+    : DesignedFirstOrder(ts_s), zero_rad_s_(zero_rad_s), pole_rad_s_(pole_rad_s) {
   if (!positive_finite(zero_rad_s) || !positive_finite(pole_rad_s) || !positive_finite(ts_s)) {
     throw std::invalid_argument("LeadLag: zero, pole and Ts must be finite and > 0");
   }
@@ -74,10 +70,6 @@ LeadLag::LeadLag(double zero_rad_s, double pole_rad_s, double ts_s)
   }
   const double c = centre / std::tan(centre * ts_s / 2.0);
   section_ = FirstOrderSection(bilinear(1.0 / zero_rad_s, 1.0, 1.0 / pole_rad_s, 1.0, c));
-}
-
-std::complex<double> LeadLag::frequency_response(double omega_rad_s) const noexcept {
-  return section_.evaluate(std::polar(1.0, omega_rad_s * ts_s_));
 }
 
 }  // namespace ambd::control

@@ -80,13 +80,10 @@ enum class FirstOrderMethod {
   kZoh,
 };
 
-/// wc / (s + wc), unit DC gain, discretised by the chosen method.
-class FirstOrderLowPass {
+/// What the designed first-order filters below share: one section whose coefficients their
+/// constructor computes once, stepped on the hot path, at the sampling period ts_s.
+class DesignedFirstOrder {
  public:
-  /// corner_rad_s > 0 (and below pi / Ts for kTustinPrewarped), ts_s > 0; otherwise throws
-  /// std::invalid_argument.
-  FirstOrderLowPass(double corner_rad_s, double ts_s, FirstOrderMethod method);
-
   /// Real-time safe.
   double step(double x) noexcept { return section_.step(x); }
   /// Real-time safe: zero state.
@@ -94,21 +91,38 @@ class FirstOrderLowPass {
   /// Real-time safe: start from the steady state of a constant input x (no transient).
   void settle(double x) noexcept { section_.settle(x); }
 
-  [[nodiscard]] double corner_rad_s() const noexcept { return corner_rad_s_; }
   [[nodiscard]] double ts_s() const noexcept { return ts_s_; }
-  [[nodiscard]] FirstOrderMethod method() const noexcept { return method_; }
   [[nodiscard]] const FirstOrderCoefficients& coefficients() const noexcept {
     return section_.coefficients();
   }
   [[nodiscard]] double output() const noexcept { return section_.output(); }
   [[nodiscard]] std::uint64_t rejected() const noexcept { return section_.rejected(); }
   /// The implemented discrete response at z = e^{j omega Ts}.
-  [[nodiscard]] std::complex<double> frequency_response(double omega_rad_s) const noexcept;
+  [[nodiscard]] std::complex<double> frequency_response(double omega_rad_s) const noexcept {
+    return section_.evaluate(std::polar(1.0, omega_rad_s * ts_s_));
+  }
+
+ protected:
+  /// The derived constructor checks ts_s and sets the section.
+  explicit DesignedFirstOrder(double ts_s) noexcept : ts_s_(ts_s) {}
+  FirstOrderSection section_;
 
  private:
-  FirstOrderSection section_;
-  double corner_rad_s_;
   double ts_s_;
+};
+
+/// wc / (s + wc), unit DC gain, discretised by the chosen method.
+class FirstOrderLowPass : public DesignedFirstOrder {
+ public:
+  /// corner_rad_s > 0 (and below pi / Ts for kTustinPrewarped), ts_s > 0; otherwise throws
+  /// std::invalid_argument.
+  FirstOrderLowPass(double corner_rad_s, double ts_s, FirstOrderMethod method);
+
+  [[nodiscard]] double corner_rad_s() const noexcept { return corner_rad_s_; }
+  [[nodiscard]] FirstOrderMethod method() const noexcept { return method_; }
+
+ private:
+  double corner_rad_s_;
   FirstOrderMethod method_;
 };
 
@@ -116,38 +130,21 @@ class FirstOrderLowPass {
 /// Tustin prewarped at the centre frequency sqrt(wz wp), where the continuous lead-lag has its
 /// largest phase shift: there the discrete response equals the continuous one exactly (gain
 /// sqrt(wp / wz), phase asin((wp - wz) / (wp + wz))), and at DC.
-class LeadLag {
+class LeadLag : public DesignedFirstOrder {
  public:
   /// zero_rad_s > 0, pole_rad_s > 0, the centre below pi / Ts; otherwise throws
   /// std::invalid_argument.
   LeadLag(double zero_rad_s, double pole_rad_s, double ts_s);
-
-  /// Real-time safe.
-  double step(double x) noexcept { return section_.step(x); }
-  /// Real-time safe: zero state.
-  void reset() noexcept { section_.reset(); }
-  /// Real-time safe: start from the steady state of a constant input x.
-  void settle(double x) noexcept { section_.settle(x); }
 
   [[nodiscard]] double zero_rad_s() const noexcept { return zero_rad_s_; }
   [[nodiscard]] double pole_rad_s() const noexcept { return pole_rad_s_; }
   [[nodiscard]] double centre_rad_s() const noexcept {
     return std::sqrt(zero_rad_s_ * pole_rad_s_);
   }
-  [[nodiscard]] double ts_s() const noexcept { return ts_s_; }
-  [[nodiscard]] const FirstOrderCoefficients& coefficients() const noexcept {
-    return section_.coefficients();
-  }
-  [[nodiscard]] double output() const noexcept { return section_.output(); }
-  [[nodiscard]] std::uint64_t rejected() const noexcept { return section_.rejected(); }
-  /// The implemented discrete response at z = e^{j omega Ts}.
-  [[nodiscard]] std::complex<double> frequency_response(double omega_rad_s) const noexcept;
 
  private:
-  FirstOrderSection section_;
   double zero_rad_s_;
   double pole_rad_s_;
-  double ts_s_;
 };
 
 }  // namespace ambd::control

@@ -3,18 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/plant/param_checks.hpp"
+
 namespace ambd::plant {
 namespace {
-
-void require_positive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must be positive and finite");
-  }
-}
-
-void require_finite(double v, const char* what) {
-  if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be finite");
-}
 
 const ModelBParams& checked(const ModelBParams& p) {
   const HybridBearingParams& b = p.bearing;
@@ -43,8 +35,7 @@ const ModelBParams& checked(const ModelBParams& p) {
         "geometric centre");
   }
   require_positive(p.current_limit_A, "current_limit_A");
-  require_positive(p.touchdown.clearance_m, "touchdown.clearance_m");
-  require_positive(p.touchdown.slip_speed_m_s, "touchdown.slip_speed_m_s");
+  require_touchdown(p.touchdown);
   if (!(p.touchdown.clearance_m < b.air_gap_m)) {
     throw std::invalid_argument(
         "touchdown.clearance_m must be below the air gap: the ring, not "
@@ -52,9 +43,7 @@ const ModelBParams& checked(const ModelBParams& p) {
   }
   require_finite(p.unbalance_eccentricity_m, "unbalance_eccentricity_m");
   require_finite(p.unbalance_phase_rad, "unbalance_phase_rad");
-  if (p.sub_steps < 1 || p.sub_steps > kMaxSubSteps) {
-    throw std::invalid_argument("sub_steps must be in [1, " + std::to_string(kMaxSubSteps) + "]");
-  }
+  require_sub_steps(p.sub_steps);
   return p;
 }
 

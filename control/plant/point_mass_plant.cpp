@@ -4,33 +4,20 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "control/plant/param_checks.hpp"
 #include "control/plant/ring_margin.hpp"
 
 namespace ambd::plant {
 namespace {
-
-void require_positive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must be positive and finite");
-  }
-}
-
-void require_finite(double v, const char* what) {
-  if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be finite");
-}
 
 const PointMassParams& checked(const PointMassParams& p) {
   require_positive(p.mass_kg, "mass_kg");
   require_finite(p.k_x_N_m, "k_x_N_m");
   require_finite(p.k_i_N_A, "k_i_N_A");
   require_finite(p.gravity_m_s2, "gravity_m_s2");
-  require_positive(p.amplifier.time_constant_s, "amplifier.time_constant_s");
-  require_positive(p.amplifier.current_limit_A, "amplifier.current_limit_A");
-  require_positive(p.touchdown.clearance_m, "touchdown.clearance_m");
-  require_positive(p.touchdown.slip_speed_m_s, "touchdown.slip_speed_m_s");
-  if (p.sub_steps < 1 || p.sub_steps > kMaxSubSteps) {
-    throw std::invalid_argument("sub_steps must be in [1, " + std::to_string(kMaxSubSteps) + "]");
-  }
+  require_amplifier(p.amplifier);
+  require_touchdown(p.touchdown);
+  require_sub_steps(p.sub_steps);
   return p;
 }
 

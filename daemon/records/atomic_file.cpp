@@ -10,12 +10,10 @@
 #include <string>
 #include <system_error>
 
+#include "daemon/records/system_error.hpp"
+
 namespace ambd::daemon {
 namespace {
-
-[[noreturn]] void fail(const char* call, const std::filesystem::path& path) {
-  throw std::system_error(errno, std::generic_category(), std::string(call) + " " + path.string());
-}
 
 // Closes the descriptor on every path out, so an exception leaks nothing.
 class Fd {
@@ -45,7 +43,7 @@ void write_all(int fd, std::string_view content, const std::filesystem::path& pa
     const ssize_t n = ::write(fd, p, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      fail("write", path);
+      throw_system_error("write", path);
     }
     p += n;
     left -= static_cast<std::size_t>(n);
@@ -57,8 +55,8 @@ void write_all(int fd, std::string_view content, const std::filesystem::path& pa
 void fsync_directory(const std::filesystem::path& dir) {
   const std::filesystem::path d = dir.empty() ? std::filesystem::path(".") : dir;
   Fd fd(::open(d.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
-  if (fd.get() < 0) fail("open", d);
-  if (::fsync(fd.get()) != 0) fail("fsync", d);
+  if (fd.get() < 0) throw_system_error("open", d);
+  if (::fsync(fd.get()) != 0) throw_system_error("fsync", d);
 }
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
@@ -77,15 +75,15 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   name += ".tmp";
   const std::filesystem::path tmp = dir / name;
   Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-  if (fd.get() < 0) fail("open", tmp);
+  if (fd.get() < 0) throw_system_error("open", tmp);
   write_all(fd.get(), content, tmp);
-  if (::fsync(fd.get()) != 0) fail("fsync", tmp);
-  if (fd.release_and_close() != 0) fail("close", tmp);
+  if (::fsync(fd.get()) != 0) throw_system_error("fsync", tmp);
+  if (fd.release_and_close() != 0) throw_system_error("close", tmp);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     const int err = errno;
     (void)::unlink(tmp.c_str());
     errno = err;
-    fail("rename", path);
+    throw_system_error("rename", path);
   }
   fsync_directory(dir);
 }
@@ -94,7 +92,7 @@ bool read_whole_file(const std::filesystem::path& path, std::string& content) {
   Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0) {
     if (errno == ENOENT) return false;
-    fail("open", path);
+    throw_system_error("open", path);
   }
   content.clear();
   char buf[65536];
@@ -102,7 +100,7 @@ bool read_whole_file(const std::filesystem::path& path, std::string& content) {
     const ssize_t n = ::read(fd.get(), buf, sizeof buf);
     if (n < 0) {
       if (errno == EINTR) continue;
-      fail("read", path);
+      throw_system_error("read", path);
     }
     if (n == 0) break;
     content.append(buf, static_cast<std::size_t>(n));

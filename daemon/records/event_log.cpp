@@ -9,12 +9,10 @@
 #include <cstdio>
 #include <system_error>
 
+#include "daemon/records/system_error.hpp"
+
 namespace ambd::daemon {
 namespace {
-
-[[noreturn]] void fail(const char* call, const std::filesystem::path& path) {
-  throw std::system_error(errno, std::generic_category(), std::string(call) + " " + path.string());
-}
 
 // Broken-down UTC time and the microseconds of t.
 std::tm utc_of(WallClock::time_point t, long& micros) {
@@ -108,7 +106,7 @@ nlohmann::ordered_json fields_of(const supervisor::CommandReply& r) {
 
 EventLog::EventLog(std::filesystem::path path) : path_(std::move(path)) {
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0) fail("open", path_);
+  if (fd_ < 0) throw_system_error("open", path_);
 }
 
 EventLog::~EventLog() {
@@ -142,7 +140,7 @@ void EventLog::flush_locked() {
     if (n < 0) {
       if (errno == EINTR) continue;
       buffer_.erase(0, done);
-      fail("write", path_);
+      throw_system_error("write", path_);
     }
     done += static_cast<std::size_t>(n);
   }
@@ -158,7 +156,7 @@ void EventLog::sync() {
   const std::lock_guard lock(mutex_);
   const auto started = std::chrono::steady_clock::now();
   flush_locked();
-  if (::fsync(fd_) != 0) fail("fsync", path_);
+  if (::fsync(fd_) != 0) throw_system_error("fsync", path_);
   const double took_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   if (took_s > max_sync_s_) max_sync_s_ = took_s;

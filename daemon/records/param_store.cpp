@@ -3,8 +3,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "daemon/records/atomic_file.hpp"
 #include "daemon/config/json_reader.hpp"
+#include "daemon/records/atomic_file.hpp"
+#include "daemon/records/state_file.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -14,26 +15,15 @@ constexpr const char* kFormat = "ambd-params-1";
 }  // namespace
 
 ParamStore::ParamStore(std::filesystem::path file) : file_(std::move(file)) {
-  std::string text;
-  try {
-    if (!read_whole_file(file_, text)) return;
-  } catch (const std::system_error& e) {
-    throw config::ConfigError(file_.string() + ": cannot read the parameters: " + e.what());
-  }
-  try {
-    const config::JsonSource src = config::parse_json(text, file_.string());
-    config::ObjectReader r(src, src.root, "");
-    if (r.string("format") != kFormat) r.fail("format", std::string("must be \"") + kFormat + "\"");
-    const nlohmann::json& params = r.raw("params");
-    if (!params.is_object()) r.fail("params", "must be an object");
-    r.finish();
-    params_ = params;
-    loaded_ = true;
-  } catch (const config::ConfigError& e) {
-    throw config::ConfigError(std::string(e.what()) +
-                              " (the persisted parameters are corrupt; refusing to start rather "
-                              "than drop them: restore the file, or move it aside)");
-  }
+  loaded_ = read_state_file(
+      file_, "the parameters", kFormat,
+      "the persisted parameters are corrupt; refusing to start rather than drop them: restore "
+      "the file, or move it aside",
+      [&](config::ObjectReader& r) {
+        const nlohmann::json& params = r.raw("params");
+        if (!params.is_object()) r.fail("params", "must be an object");
+        params_ = params;
+      });
 }
 
 nlohmann::json ParamStore::params() const {

@@ -4,8 +4,9 @@
 #include <limits>
 #include <string>
 
-#include "daemon/records/atomic_file.hpp"
 #include "daemon/config/json_reader.hpp"
+#include "daemon/records/atomic_file.hpp"
+#include "daemon/records/state_file.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -32,31 +33,22 @@ nlohmann::ordered_json to_json(const Counters& c) {
 }
 
 std::optional<Counters> load_counters(const std::filesystem::path& path) {
-  std::string text;
-  try {
-    if (!read_whole_file(path, text)) return std::nullopt;
-  } catch (const std::system_error& e) {
-    throw config::ConfigError(path.string() + ": cannot read the counters: " + e.what());
-  }
-  try {
-    const config::JsonSource src = config::parse_json(text, path.string());
-    config::ObjectReader r(src, src.root, "");
-    if (r.string("format") != kFormat) r.fail("format", std::string("must be \"") + kFormat + "\"");
-    Counters c;
-    c.levitated_s = r.number("levitated_s", config::kNonNegative);
-    (void)r.number("levitated_h", config::kNonNegative);
-    c.starts = count(r, "starts");
-    c.landings = count(r, "landings");
-    c.touchdowns = count(r, "touchdowns");
-    c.trips = count(r, "trips");
-    c.airborne = r.boolean("airborne");
-    r.finish();
-    return c;
-  } catch (const config::ConfigError& e) {
-    throw config::ConfigError(std::string(e.what()) +
-                              " (the counters file is corrupt; refusing to start rather than "
-                              "reset the counts: restore it, or move it aside to start from 0)");
-  }
+  Counters c;
+  const bool found = read_state_file(
+      path, "the counters", kFormat,
+      "the counters file is corrupt; refusing to start rather than reset the counts: restore "
+      "it, or move it aside to start from 0",
+      [&](config::ObjectReader& r) {
+        c.levitated_s = r.number("levitated_s", config::kNonNegative);
+        (void)r.number("levitated_h", config::kNonNegative);
+        c.starts = count(r, "starts");
+        c.landings = count(r, "landings");
+        c.touchdowns = count(r, "touchdowns");
+        c.trips = count(r, "trips");
+        c.airborne = r.boolean("airborne");
+      });
+  if (!found) return std::nullopt;
+  return c;
 }
 
 void save_counters(const std::filesystem::path& path, const Counters& c) {

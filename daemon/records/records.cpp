@@ -1,6 +1,5 @@
 #include "daemon/records/records.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,9 +9,10 @@
 #include <system_error>
 #include <utility>
 
-#include "daemon/records/atomic_file.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/runout_table_json.hpp"
+#include "daemon/records/atomic_file.hpp"
+#include "daemon/rig/monotonic_clock.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -37,12 +37,6 @@ fs::path prepare_dir(const std::string& dir, const char* key) {
 
 Counters load_or_zero(const fs::path& path) {
   return load_counters(path).value_or(Counters{});
-}
-
-double monotonic_s() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
 }
 
 }  // namespace

@@ -1,25 +1,18 @@
 #include "daemon/rig/sim_rig.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "control/plant/unbalance_step.hpp"
+#include "daemon/rig/monotonic_clock.hpp"
 
 namespace ambd::daemon {
 namespace {
 
 void spin_for(double seconds) noexcept {
-  timespec start{};
-  clock_gettime(CLOCK_MONOTONIC, &start);
-  for (;;) {
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    const double elapsed = static_cast<double>(now.tv_sec - start.tv_sec) +
-                           static_cast<double>(now.tv_nsec - start.tv_nsec) * 1e-9;
-    if (elapsed >= seconds) return;
+  const double start_s = monotonic_s();
+  while (monotonic_s() - start_s < seconds) {
   }
 }
 

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "daemon/rig/monotonic_clock.hpp"
+#include "daemon/rt/period_lateness.hpp"
 #include "daemon/rt/realtime_policy.hpp"
 
 namespace ambd::daemon {
@@ -19,16 +21,6 @@ using supervisor::ControllerMode;
 constexpr long kNsPerS = 1'000'000'000L;
 // The status snapshot is rebuilt every this many seconds of loop time.
 constexpr double kStatusEvery_s = 0.01;
-
-double seconds_of(const timespec& t) noexcept {
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
-
-timespec now_monotonic() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return t;
-}
 
 void add_ns(timespec& t, long ns) noexcept {
   t.tv_nsec += ns;
@@ -409,7 +401,7 @@ void RtLoop::run(const std::atomic<bool>& stop) {
   publish_status();
 
   const long period_ns = std::lround(period_s_ * 1e9);
-  const timespec start = now_monotonic();
+  const timespec start = monotonic_now();
   status_.clock_origin_s = seconds_of(start);
   publish_status();
   timespec deadline = start;
@@ -419,22 +411,17 @@ void RtLoop::run(const std::atomic<bool>& stop) {
     do {
       err = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
     } while (err == EINTR);
-    const timespec woke = now_monotonic();
+    const timespec woke = monotonic_now();
     const double latency_s = seconds_of(woke) - seconds_of(deadline);
     latency_.add(latency_s);
 
     period(seconds_of(deadline) - seconds_of(start));
 
-    const timespec done = now_monotonic();
+    const timespec done = monotonic_now();
     compute_.add(seconds_of(done) - seconds_of(woke));
-    // Overrun: this period's work ended past the next deadline. Skip the missed deadlines
-    // instead of running a burst of late periods.
-    const double late_s = seconds_of(done) - (seconds_of(deadline) + period_s_);
-    record_timing(late_s, seconds_of(done) - seconds_of(start));
-    if (late_s > 0.0) {
-      const auto missed = static_cast<long>(late_s / period_s_);
-      for (long m = 0; m < missed; ++m) add_ns(deadline, period_ns);
-    }
+    const PeriodLateness lateness = lateness_of(seconds_of(done) - seconds_of(deadline), period_s_);
+    record_timing(lateness.late_s, seconds_of(done) - seconds_of(start));
+    for (long m = 0; m < lateness.skipped; ++m) add_ns(deadline, period_ns);
   }
   open_coils();
   status_.running = false;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "control/controllers/compound_controller.hpp"
+#include "control/design/format_text.hpp"
 #include "control/design/modal_reduction.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/plant_factory.hpp"
@@ -15,14 +16,8 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-std::string format(const char* fmt, auto... args) {
-  char line[512];
-  std::snprintf(line, sizeof line, fmt, args...);
-  return line;
-}
-
 std::string rc_line(const char* what, const control::RcCondition& c, double gain) {
-  return format(
+  return control::format_text(
       "  %-34s gamma %6.1f .. %6.1f deg  (31) %-4s margin %6.1f deg at %7.0f rad/s\n"
       "  %-34s max|X| %7.2f  min|cos| %.3f  bound (32) %.5f  pointwise %.5f  small-gain %.5f "
       "A/A (K_rc %.5f = %.0f %% of the small-gain bound)\n",
@@ -106,7 +101,7 @@ std::string margins_text(const std::string& what, const control::PlantAtSpeed& p
                          const control::HarmonicDesign& d, const std::vector<double>& speeds,
                          const control::HarmonicModelOptions& options) {
   using namespace control;
-  std::string out = format(
+  std::string out = control::format_text(
       "paper A stability conditions of %s (K_rc %.5f A/A, N1 %.2f, a_f %.4f, 1x tooth %.4f, "
       "eps %.1f rad/s, theta %.1f deg)\n",
       what.c_str(), d.rc_params.gain_A_per_A, d.rc_params.lead_samples, d.rc_params.forgetting,
@@ -121,7 +116,7 @@ std::string margins_text(const std::string& what, const control::PlantAtSpeed& p
     for (double f : speeds) {
       RcConditionOptions sampled;
       sampled.speed_hz = f;
-      const std::string line = format("sampled, Q, to Nyquist, %.0f Hz", f);
+      const std::string line = control::format_text("sampled, Q, to Nyquist, %.0f Hz", f);
       out += rc_line(line.c_str(), evaluate_rc_condition(plant_at(f), d, sampled),
                      d.rc_params.gain_A_per_A);
     }
@@ -129,12 +124,12 @@ std::string margins_text(const std::string& what, const control::PlantAtSpeed& p
     lead.speed_hz = speeds.empty() ? 200.0 : speeds.front();
     out += "  N1 satisfying (31), sampled:";
     for (const LeadInterval& i : rc_lead_range(plant_at(lead.speed_hz), d, lead, 0.0, 10.0, 0.05)) {
-      out += format(" [%.2f, %.2f]", i.from_samples, i.to_samples);
+      out += control::format_text(" [%.2f, %.2f]", i.from_samples, i.to_samples);
     }
     paper.speed_hz = 0.0;
     out += "; continuous (paper):";
     for (const LeadInterval& i : rc_lead_range(plant_at(0.0), d, paper, 0.0, 10.0, 0.05)) {
-      out += format(" [%.2f, %.2f]", i.from_samples, i.to_samples);
+      out += control::format_text(" [%.2f, %.2f]", i.from_samples, i.to_samples);
     }
     out += "\n";
   }
@@ -146,10 +141,10 @@ std::string margins_text(const std::string& what, const control::PlantAtSpeed& p
     const NotchCondition n = notch_condition(loop, d.theta_rad);
     const StiffnessCondition s = stiffness_condition(loop);
     const double limit = d.rc ? rc_gain_limit(loop, d.theta_rad, 0.1) : 0.0;
-    out += format("%10.1f %6.1f %13.1f %18.1f %19.1f %13.1f %14.1f%s %17.9f %13.5f\n", f,
-                  loop.samples_per_revolution(), n.arg_s1_deg, n.margin_deg,
-                  n.paper_printed_margin_deg, s.arg_s2_deg, s.margin_deg, s.applicable ? "" : "*",
-                  loop.spectral_radius(d.theta_rad), limit);
+    out += control::format_text("%10.1f %6.1f %13.1f %18.1f %19.1f %13.1f %14.1f%s %17.9f %13.5f\n",
+                                f, loop.samples_per_revolution(), n.arg_s1_deg, n.margin_deg,
+                                n.paper_printed_margin_deg, s.arg_s2_deg, s.margin_deg,
+                                s.applicable ? "" : "*", loop.spectral_radius(d.theta_rad), limit);
   }
   return out;
 }
@@ -166,7 +161,7 @@ std::string harmonic_margins_text(const HarmonicModel& m, const std::vector<doub
   }
   for (const HarmonicMode& mode : m.modes) {
     const double mix = mode.design.gcm_params.k_x_N_m / m.modes.front().design.gcm_params.k_x_N_m;
-    out += format(
+    out += control::format_text(
         "%s mode: (A %s B) / 2 of the sensor planes, G_cm bearing mix %.4f of the "
         "translational one\n",
         mode.name.c_str(), mode.key_prefix.empty() ? "+" : "-", mix);
@@ -184,13 +179,14 @@ std::string theta_table_text(const std::vector<control::ThetaStability>& table) 
   for (const auto& t : table) {
     std::string iv;
     for (const auto& i : t.stable) {
-      iv += format("[%.1f, %.1f] ", i.from_deg, control::wrap_deg(i.to_deg));
+      iv += control::format_text("[%.1f, %.1f] ", i.from_deg, control::wrap_deg(i.to_deg));
     }
     if (iv.empty()) iv = "none";
-    out += format("%10.1f %6.1f %5d%s  %-44s [%.1f, %.1f] %14.1f %12.1f %14.9f\n", t.speed_hz,
-                  t.samples_per_revolution, t.rc_harmonics, t.rc_complete ? " " : "*", iv.c_str(),
-                  t.first_order.from_deg, control::wrap_deg(t.first_order.to_deg), t.theta_deg,
-                  t.margin_deg, t.spectral_radius);
+    out += control::format_text("%10.1f %6.1f %5d%s  %-44s [%.1f, %.1f] %14.1f %12.1f %14.9f\n",
+                                t.speed_hz, t.samples_per_revolution, t.rc_harmonics,
+                                t.rc_complete ? " " : "*", iv.c_str(), t.first_order.from_deg,
+                                control::wrap_deg(t.first_order.to_deg), t.theta_deg, t.margin_deg,
+                                t.spectral_radius);
   }
   out += "(* the RC memory model truncated to its lowest harmonics at this speed)\n";
   return out;
@@ -229,9 +225,9 @@ nlohmann::json schedule_points(const std::string& scenario,
     }
     if (ended) {
       throw config::ConfigError(
-          format("%s: no stable theta between two stable speeds (below "
-                 "%.1f Hz): a schedule cannot express the gap",
-                 scenario.c_str(), speed_hz));
+          control::format_text("%s: no stable theta between two stable speeds (below "
+                               "%.1f Hz): a schedule cannot express the gap",
+                               scenario.c_str(), speed_hz));
     }
     nlohmann::json p;
     p["speed_hz"] = speed_hz;

@@ -6,41 +6,38 @@
 #include <numbers>
 
 #include "control/controllers/compensation_control.hpp"
+#include "control/controllers/stiffness_identification_control.hpp"
 #include "control/dsp/decibel.hpp"
 #include "control/dsp/signal_stats.hpp"
 #include "control/dsp/spectrum.hpp"
-#include "control/controllers/stiffness_identification_control.hpp"
-#include "daemon/sim/report_windows.hpp"
 #include "daemon/config/runout_table_json.hpp"
+#include "daemon/sim/report_windows.hpp"
 #include "daemon/sim/supervised_run.hpp"
+#include "supervisor/reference_ramp.hpp"
 
 namespace ambd::sim {
 namespace {
 
 using control::AxisArray;
 
-// The position reference the scenario's commands ask for: a static part per axis, an optional
-// sine per axis, and the levitation/landing ramp between two positions.
+// The position reference the scenario's commands ask for: the levitation/landing ramp between
+// two positions (the supervisor's own ReferenceRamp), a static part per axis held at both of
+// its ends, and an optional sine per axis on top.
 class ReferenceGenerator {
  public:
   void start_ramp(const AxisArray& from, const AxisArray& to, double t0_s, double ramp_s) {
-    from_ = from;
-    to_ = to;
-    t0_s_ = t0_s;
-    ramp_s_ = ramp_s;
+    ramp_.start(from, to, t0_s, ramp_s);
   }
-  [[nodiscard]] bool ramp_done(double t_s) const { return t_s >= t0_s_ + ramp_s_; }
-  void set_static(std::size_t axis, double value_m) { from_[axis] = to_[axis] = value_m; }
+  [[nodiscard]] bool ramp_done(double t_s) const { return ramp_.done(t_s); }
+  void set_static(std::size_t axis, double value_m) { ramp_.hold_axis(axis, value_m); }
   void set_sine(std::size_t axis, double amplitude_m, double frequency_hz, double t0_s) {
     sine_amplitude_m_[axis] = amplitude_m;
     sine_frequency_hz_[axis] = frequency_hz;
     sine_t0_s_[axis] = t0_s;
   }
   [[nodiscard]] AxisArray at(double t_s) const {
-    AxisArray r{};
-    const double frac = ramp_s_ <= 0.0 ? 1.0 : std::clamp((t_s - t0_s_) / ramp_s_, 0.0, 1.0);
+    AxisArray r = ramp_.at(t_s);
     for (std::size_t a = 0; a < r.size(); ++a) {
-      r[a] = from_[a] + (to_[a] - from_[a]) * frac;
       if (sine_amplitude_m_[a] != 0.0) {
         r[a] += sine_amplitude_m_[a] *
                 std::sin(2.0 * std::numbers::pi * sine_frequency_hz_[a] * (t_s - sine_t0_s_[a]));
@@ -50,14 +47,9 @@ class ReferenceGenerator {
   }
 
  private:
-  AxisArray from_{}, to_{};
-  double t0_s_ = 0.0, ramp_s_ = 0.0;
+  supervisor::ReferenceRamp ramp_;
   AxisArray sine_amplitude_m_{}, sine_frequency_hz_{}, sine_t0_s_{};
 };
-
-// A sensed displacement this large means the rotor has left any bearing: the run diverged
-// (a plant with a soft or absent touchdown model can otherwise run on to 1e300 m).
-constexpr double kDivergedDisplacement_m = 0.01;
 
 bool all_finite(const AxisArray& v) {
   for (double x : v) {

@@ -14,6 +14,12 @@
 
 namespace ambd::sim {
 
+/// A rotor displacement this large means the rotor has left any bearing: the run diverged
+/// (a plant with a soft or absent touchdown model can otherwise run on to 1e300 m). The plain
+/// simulator judges the sensed displacement, a supervised run the true position (its sensors
+/// may be faulted on purpose).
+inline constexpr double kDivergedDisplacement_m = 0.01;
+
 struct WindowResult {
   std::string name;
   double from_s = 0.0;

@@ -6,13 +6,14 @@
 #include <memory>
 
 #include "control/controllers/compensation_control.hpp"
+#include "daemon/config/operator_script.hpp"
+#include "daemon/config/runout_table_json.hpp"
 #include "daemon/records/event_log.hpp"
 #include "daemon/rig/fault_injector.hpp"
-#include "daemon/config/operator_script.hpp"
-#include "daemon/sim/report_windows.hpp"
-#include "daemon/rt/rt_loop.hpp"
-#include "daemon/config/runout_table_json.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/period_lateness.hpp"
+#include "daemon/rt/rt_loop.hpp"
+#include "daemon/sim/report_windows.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::sim {
@@ -21,8 +22,6 @@ namespace {
 using control::AxisArray;
 using supervisor::State;
 
-// As in the plain simulator: a sensed displacement this large means the run diverged.
-constexpr double kDivergedDisplacement_m = 0.01;
 // Loop notices of one kind reported as events, at most (the rest are counted).
 constexpr int kNoticeEventsPerKind = 20;
 
@@ -52,24 +51,8 @@ Event event_of(const daemon::LoopEvent& e) {
         out.detail["reason"] = std::string(supervisor::to_string(e.reply.reason));
       break;
     case daemon::LoopEvent::Kind::kNotice:
-      switch (e.notice) {
-        case daemon::LoopNotice::kNonFiniteCommand:
-          out.type = "non_finite_command";
-          break;
-        case daemon::LoopNotice::kRigReadFailed:
-          out.type = "rig_read_failed";
-          break;
-        case daemon::LoopNotice::kRigWriteFailed:
-          out.type = "rig_write_failed";
-          break;
-        case daemon::LoopNotice::kOverrun:
-          out.type = "overrun";
-          out.detail["late_s"] = e.value;
-          break;
-        case daemon::LoopNotice::kNone:
-          out.type = "notice";
-          break;
-      }
+      out.type = std::string(daemon::to_string(e.notice));
+      if (e.notice == daemon::LoopNotice::kOverrun) out.detail["late_s"] = e.value;
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrated:
     case daemon::LoopEvent::Kind::kRunoutCalibrationUnsettled:
@@ -225,13 +208,9 @@ SimulationResult run_supervised(Scenario& s) {
       }
       loop.period(t);
       // The loop's own work takes no simulated time; an overrun fault adds its extra time.
-      const double late_s = faults.loop_extra_s() - Ts;
-      if (faults.loop_extra_s() > 0.0) {
-        loop.record_timing(late_s, t);
-        if (late_s > 0.0) hold_periods = static_cast<long>(late_s / Ts);
-      } else {
-        loop.record_timing(-Ts, t);
-      }
+      const daemon::PeriodLateness lateness = daemon::lateness_of(faults.loop_extra_s(), Ts);
+      loop.record_timing(lateness.late_s, t);
+      hold_periods = lateness.skipped;
       for (std::size_t i = 0; i < faults.size(); ++i) {
         if (!faults.started(i) && !faults.ended(i)) continue;
         const daemon::FaultSpec& f = faults.spec(i);

@@ -81,6 +81,19 @@ TEST(SupervisorReferenceRamp, IsLinearAndClamped) {
   EXPECT_TRUE(r.done(12.0));
 }
 
+TEST(SupervisorReferenceRamp, AHeldAxisStaysAtItsValueThroughTheRamp) {
+  // The plain simulator's static reference on one axis (set_reference) during a levitation.
+  ReferenceRamp r;
+  r.start({1.0, -2.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}, 10.0, 2.0);
+  r.hold_axis(1, 5e-6);
+  EXPECT_DOUBLE_EQ(r.at(10.5)[0], 0.75);  // the other axes ramp on
+  EXPECT_EQ(r.at(9.0)[1], 5e-6);
+  EXPECT_EQ(r.at(11.0)[1], 5e-6);
+  EXPECT_EQ(r.at(13.0)[1], 5e-6);
+  r.start({1.0, -2.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}, 20.0, 2.0);  // a new ramp drops it
+  EXPECT_DOUBLE_EQ(r.at(21.0)[1], -1.0);
+}
+
 TEST(SupervisorSlew, MovesAtMostRateTimesDt) {
   EXPECT_DOUBLE_EQ(slew(0.0, 10.0, 2.0, 0.5), 1.0);
   EXPECT_DOUBLE_EQ(slew(10.0, 0.0, 2.0, 0.5), 9.0);
