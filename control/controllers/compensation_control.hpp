@@ -1,8 +1,11 @@
 #pragma once
-// The commands a harmonic-compensating controller takes besides its control step: switch the
-// compensation on and off, calibrate the sensor runout, set the notch phase. The scenario
-// runner (and later the supervisor) reaches it with dynamic_cast from a control::Controller,
-// as analysis code reaches plant::Linearisable.
+// The commands a harmonic-compensating controller (CompoundController,
+// GeneralizedNotchController) takes besides its control step: switch the compensation on and
+// off and fade its output, calibrate the sensor runout or load a stored table, set the notch
+// phases, report its status. The RT loop (daemon/rt/rt_loop.cpp, applying the supervisor's
+// decisions) and the plain simulator (scenario commands) reach it with dynamic_cast from a
+// control::Controller, as design code reaches LinearisableController; the supervisor never
+// calls it (it decides, the loop applies).
 //
 // Every method is real-time safe: called at a period boundary, between two step() calls.
 #include <cstdint>
@@ -29,7 +32,7 @@ class CompensationControl {
 
   /// Switches the configured compensation parts on from the present (PID) state. Bumpless: the
   /// parts start from zero. Clears a latched divergence. False (nothing changed) while a runout
-  /// calibration runs.
+  /// calibration or (compound) a stiffness identification runs.
   virtual bool enable_compensation() noexcept = 0;
   /// Drops to PID only, bumplessly: the PID continues from the last command (Pid::track).
   virtual void disable_compensation() noexcept = 0;
@@ -42,8 +45,9 @@ class CompensationControl {
   /// last command (the plain bumpless hand-over).
   virtual void fade_compensation(double weight) noexcept = 0;
 
-  /// Starts a slow-roll runout calibration (drops compensation first). False if the
-  /// controller has no runout orders configured.
+  /// Starts a slow-roll runout calibration (drops compensation first). False (nothing
+  /// changed) if the controller has no runout orders configured or (compound) a stiffness
+  /// identification runs.
   virtual bool start_runout_calibration() noexcept = 0;
   /// Ends it: the settled estimate becomes the runout table. False if none was running, or if
   /// the estimate had not settled (runout_calibration_change() above the estimator's
@@ -61,8 +65,8 @@ class CompensationControl {
   /// The runout table in use (valid() false before a calibration or a load).
   [[nodiscard]] virtual const RunoutTable& runout_table() const noexcept = 0;
 
-  /// New notch phase on every bearing plane, the notch's convention (adaptive_notch.hpp).
-  /// Bumpless. False (nothing changed) if not finite.
+  /// New notch phase on every bearing plane (a modal notch: its translational mode), the
+  /// notch's convention (adaptive_notch.hpp). Bumpless. False (nothing changed) if not finite.
   virtual bool set_notch_theta(double theta_rad) noexcept = 0;
   /// Whether the notch runs on the rotor's modes with a conical phase of its own (a modal
   /// notch, compound_controller.hpp); set_notch_theta then sets the translational phase.

@@ -4,10 +4,13 @@
 // the reader, when the middle slot is fresh, swaps it with its private slot. Neither ever
 // waits for the other, and a value is read whole or not at all (no torn reads).
 //
-// Two uses in ambd: gains from the non-RT side to the RT loop (the loop calls try_read() once,
-// at the start of a period, so a new parameter set takes effect at a period boundary), and the
-// RT loop's status snapshot the other way (the RT side writes, a non-RT reader polls).
-// Exactly one writer thread and one reader thread: a second of either needs its own box.
+// Two uses in ambd today, both from the RT loop out (rt_loop.hpp): StatusBox, the loop's status
+// snapshot (written every 10 ms and at stop, polled by the main thread), and RunoutBox, a
+// finished runout calibration's table (written once, read by the main thread on the event that
+// announces it). Both ends are real-time safe, so a box can carry values into the loop too
+// (read once at a period's start, a new value would take effect at a period boundary); no
+// gains travel that way yet. Exactly one writer thread and one reader thread: a second of
+// either needs its own box.
 #include <array>
 #include <atomic>
 #include <cstdint>
