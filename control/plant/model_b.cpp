@@ -93,14 +93,6 @@ void ModelBPlant::place_state(const State& state) noexcept {
   finite_ = state_.allFinite();
 }
 
-void ModelBPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  if (finite_) advance_state(dt_s, current_ref_A);
-  // Time and angle go on after a divergence, so a run to a fixed end time still ends.
-  kinematics_.advance(dt_s);
-  time_s_ += dt_s;
-}
-
 void ModelBPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
   const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);

@@ -14,9 +14,9 @@
 #include "control/plant/contact_counter.hpp"
 #include "control/plant/hybrid_bearing.hpp"
 #include "control/plant/linear_model.hpp"
-#include "control/plant/plant.hpp"
 #include "control/plant/rk4.hpp"
 #include "control/plant/rotor_kinematics.hpp"
+#include "control/plant/rotor_plant.hpp"
 #include "control/plant/runout.hpp"
 #include "control/plant/sensor.hpp"
 #include "control/plant/stage_phasors.hpp"
@@ -62,7 +62,7 @@ struct ModelBOperatingPoint {
 /// "f_<a>_iy" (the terms of i_x and i_y in eq (3): for x k_ix i_x and k_iy i_y, for y k_yx i_x
 /// and k_iy i_y), "f_<a>_disp" (k_x x about the magnetic centre), "f_<a>_passive" (k_pr x);
 /// "f_contact_<a>" force of the touchdown ring on the rotor [N].
-class ModelBPlant final : public Plant, public Linearisable {
+class ModelBPlant final : public RotorPlant, public Linearisable {
  public:
   static constexpr int kStates = 6;
   using State = Eigen::Matrix<double, kStates, 1>;
@@ -85,10 +85,6 @@ class ModelBPlant final : public Plant, public Linearisable {
   [[nodiscard]] std::span<const std::string> axis_names() const noexcept override {
     return axis_names_;
   }
-  void set_speed_hz(double speed_hz) noexcept override { kinematics_.set_speed_hz(speed_hz); }
-  /// Real-time safe. Once the state has gone non-finite it stays at the last finite state
-  /// (finite() is false) while time and angle go on.
-  void step(double dt_s, const AxisArray& current_ref_A) noexcept override;
   /// Real-time safe.
   [[nodiscard]] control::Measurement sample() noexcept override;
   [[nodiscard]] std::span<const std::string> signal_names() const noexcept override {
@@ -97,8 +93,6 @@ class ModelBPlant final : public Plant, public Linearisable {
   /// Real-time safe.
   void signals(std::span<double> out) const noexcept override;
   [[nodiscard]] int touchdowns() const noexcept override { return counter_.count(); }
-  [[nodiscard]] bool finite() const noexcept override { return finite_; }
-  [[nodiscard]] double time_s() const noexcept override { return time_s_; }
 
   /// Analysis time. The rotor at rest at (x_m, y_m) with the currents that hold it there
   /// against gravity and the bias force; nullopt where no currents can.
@@ -120,7 +114,7 @@ class ModelBPlant final : public Plant, public Linearisable {
   [[nodiscard]] int sub_steps() const noexcept { return rk4_.sub_steps(); }
 
  private:
-  void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept;
+  void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept override;
 
   ModelBParams params_;
   HybridBearing bearing_;
@@ -129,13 +123,10 @@ class ModelBPlant final : public Plant, public Linearisable {
   TouchdownBearing touchdown_;
   Unbalance unbalance_;
   Sensor sensor_;
-  RotorKinematics kinematics_;
   Rk4<kStates> rk4_;
   StagePhasors phasors_;
   ContactCounter counter_;
   State state_ = State::Zero();
-  double time_s_ = 0.0;
-  bool finite_ = true;
   std::array<std::string, 2> axis_names_{"x", "y"};
   std::array<std::string, 16> signal_names_{
       "x_true",      "y_true",      "i_x",         "i_y",        "f_x",      "f_y",

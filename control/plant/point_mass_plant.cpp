@@ -71,14 +71,6 @@ void PointMassPlant::place_rotor(double x_m, double y_m, double vx_m_s, double v
   finite_ = state_.allFinite();
 }
 
-void PointMassPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  if (finite_) advance_state(dt_s, current_ref_A);
-  // Time and angle go on after a divergence, so a run to a fixed end time still ends.
-  kinematics_.advance(dt_s);
-  time_s_ += dt_s;
-}
-
 void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
   const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);

@@ -15,9 +15,9 @@
 #include "control/plant/exact_linear_step.hpp"
 #include "control/plant/integration.hpp"
 #include "control/plant/linear_model.hpp"
-#include "control/plant/plant.hpp"
 #include "control/plant/rk4.hpp"
 #include "control/plant/rotor_kinematics.hpp"
+#include "control/plant/rotor_plant.hpp"
 #include "control/plant/runout.hpp"
 #include "control/plant/sensor.hpp"
 #include "control/plant/stage_phasors.hpp"
@@ -64,7 +64,7 @@ struct PointMassParams {
 /// k_x a + k_i i_a [N], the magnetic force of the bearing on the rotor, positive along +a
 /// (the housing carries the equal and opposite reaction; spectra are the same);
 /// "f_contact_<a>" force of the touchdown ring on the rotor [N].
-class PointMassPlant final : public Plant,
+class PointMassPlant final : public RotorPlant,
                              public Linearisable,
                              public UnbalanceStep,
                              public CoilSwitch {
@@ -83,10 +83,6 @@ class PointMassPlant final : public Plant,
   [[nodiscard]] std::span<const std::string> axis_names() const noexcept override {
     return axis_names_;
   }
-  void set_speed_hz(double speed_hz) noexcept override { kinematics_.set_speed_hz(speed_hz); }
-  /// Real-time safe. Once the state has gone non-finite it stays at the last finite state
-  /// (finite() is false) while time and angle go on.
-  void step(double dt_s, const AxisArray& current_ref_A) noexcept override;
   /// Real-time safe.
   [[nodiscard]] control::Measurement sample() noexcept override;
   [[nodiscard]] std::span<const std::string> signal_names() const noexcept override {
@@ -95,8 +91,6 @@ class PointMassPlant final : public Plant,
   /// Real-time safe.
   void signals(std::span<double> out) const noexcept override;
   [[nodiscard]] int touchdowns() const noexcept override { return counter_.count(); }
-  [[nodiscard]] bool finite() const noexcept override { return finite_; }
-  [[nodiscard]] double time_s() const noexcept override { return time_s_; }
 
   /// States [x, y, x', y', i_x, i_y]; inputs i_ref_x, i_ref_y; outputs x, y. Speed-free.
   [[nodiscard]] LinearModel linearised(double speed_hz) const override;
@@ -114,7 +108,7 @@ class PointMassPlant final : public Plant,
   [[nodiscard]] int sub_steps() const noexcept { return rk4_.sub_steps(); }
 
  private:
-  void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept;
+  void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept override;
   /// One ExactLinearStep if the rotor stays clear of the ring over it; false (state
   /// untouched) if RK4 must take the period.
   bool advance_exact(double dt_s, double ref_x_A, double ref_y_A) noexcept;
@@ -129,7 +123,6 @@ class PointMassPlant final : public Plant,
   std::array<double, 2> energised_{1.0, 1.0};  ///< 1: coils on, 0: off (no bias, no force)
   bool any_coil_off_ = false;
   Sensor sensor_;
-  RotorKinematics kinematics_;
   Rk4<kStates> rk4_;
   StagePhasors phasors_;
   ExactLinearStep<kStates, 3> exact_;  ///< inputs i_ref_x, i_ref_y, 1 (gravity)
@@ -138,8 +131,6 @@ class PointMassPlant final : public Plant,
   double ring_beta_m_s2_;
   ContactCounter counter_;
   State state_ = State::Zero();
-  double time_s_ = 0.0;
-  bool finite_ = true;
   std::array<std::string, 2> axis_names_{"x", "y"};
   std::array<std::string, 8> signal_names_{"x_true", "y_true", "i_x",         "i_y",
                                            "f_x",    "f_y",    "f_contact_x", "f_contact_y"};

@@ -118,14 +118,6 @@ void RigidRotorPlant::place_rotor(const Eigen::Vector4d& position,
   finite_ = state_.allFinite();
 }
 
-void RigidRotorPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  if (finite_) advance_state(dt_s, current_ref_A);
-  // Time and angle go on after a divergence, so a run to a fixed end time still ends.
-  kinematics_.advance(dt_s);
-  time_s_ += dt_s;
-}
-
 void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   std::array<double, 4> ref_A{};
   for (std::size_t k = 0; k < 4; ++k) ref_A[k] = amplifier_.limit_reference(current_ref_A[k]);
@@ -279,42 +271,15 @@ void RigidRotorPlant::signals(std::span<double> out) const noexcept {
 }
 
 LinearModel RigidRotorPlant::linearised(double speed_hz) const {
+  // The exact step's own equations off the rings, at this speed (one place for the stiffness
+  // structure and the gyroscopic coupling): a = a0 + Omega a1, the four current references of b
+  // (its fifth column is gravity, a constant input the linear model leaves out).
+  const ExactStep::Model off_rings = free_dynamics(params_, unbalance_);
   LinearModel lm;
-  lm.a = Eigen::MatrixXd::Zero(kStates, kStates);
-  lm.b = Eigen::MatrixXd::Zero(kStates, 4);
+  lm.a = off_rings.a0 + (2.0 * std::numbers::pi * speed_hz) * off_rings.a1;
+  lm.b = off_rings.b.leftCols(4);
   lm.c = Eigen::MatrixXd::Zero(4, kStates);
   lm.d = Eigen::MatrixXd::Zero(4, 4);
-  const double m = params_.mass_kg;
-  const double jr = params_.transverse_inertia_kg_m2;
-  const double gyro = params_.polar_inertia_kg_m2 * 2.0 * std::numbers::pi * speed_hz;
-  const double l = params_.bearing_offset_m;
-  const double kA = params_.bearings[0].k_x_N_m;
-  const double kB = params_.bearings[1].k_x_N_m;
-  const double kiA = params_.bearings[0].k_i_N_A;
-  const double kiB = params_.bearings[1].k_i_N_A;
-  const double inv_tau = 1.0 / params_.amplifier.time_constant_s;
-  for (int k = 0; k < 4; ++k) lm.a(k, 4 + k) = 1.0;
-  // Direction d = 0 (x, slope a) and d = 1 (y, slope b): the same stiffness structure.
-  for (int d = 0; d < 2; ++d) {
-    const int trans = d;     // x or y
-    const int tilt = 2 + d;  // a or b
-    const int iA = 8 + d;    // i_xA or i_yA
-    const int iB = 10 + d;   // i_xB or i_yB
-    lm.a(4 + trans, trans) = (kA + kB) / m;
-    lm.a(4 + trans, tilt) = l * (kA - kB) / m;
-    lm.a(4 + tilt, trans) = l * (kA - kB) / jr;
-    lm.a(4 + tilt, tilt) = l * l * (kA + kB) / jr;
-    lm.a(4 + trans, iA) = kiA / m;
-    lm.a(4 + trans, iB) = kiB / m;
-    lm.a(4 + tilt, iA) = l * kiA / jr;
-    lm.a(4 + tilt, iB) = -l * kiB / jr;
-  }
-  lm.a(6, 7) = -gyro / jr;  // J_r a'' = ... - J_z W b'
-  lm.a(7, 6) = gyro / jr;   // J_r b'' = ... + J_z W a'
-  for (int k = 0; k < 4; ++k) {
-    lm.a(8 + k, 8 + k) = -inv_tau;
-    lm.b(8 + k, k) = inv_tau;
-  }
   const double ls = params_.sensor_offset_m;
   // Outputs xA, yA, xB, yB = (x + l_s a, y + l_s b, x - l_s a, y - l_s b).
   lm.c(0, 0) = 1.0;

@@ -15,9 +15,9 @@
 #include "control/plant/exact_linear_step.hpp"
 #include "control/plant/integration.hpp"
 #include "control/plant/linear_model.hpp"
-#include "control/plant/plant.hpp"
 #include "control/plant/rk4.hpp"
 #include "control/plant/rotor_kinematics.hpp"
+#include "control/plant/rotor_plant.hpp"
 #include "control/plant/runout.hpp"
 #include "control/plant/sensor.hpp"
 #include "control/plant/stage_phasors.hpp"
@@ -87,7 +87,7 @@ struct RigidRotorParams {
 /// between discretisations on a 1 Hz grid (ExactLinearStep).
 /// The bias comes from the coils, as in model A: an axis switched off (CoilSwitch) has no
 /// magnetic force at its bearing (neither k_x d nor k_i i) and zero current.
-class RigidRotorPlant final : public Plant, public Linearisable, public CoilSwitch {
+class RigidRotorPlant final : public RotorPlant, public Linearisable, public CoilSwitch {
  public:
   static constexpr int kStates = 12;
   using State = Eigen::Matrix<double, kStates, 1>;
@@ -103,10 +103,6 @@ class RigidRotorPlant final : public Plant, public Linearisable, public CoilSwit
   [[nodiscard]] std::span<const std::string> axis_names() const noexcept override {
     return axis_names_;
   }
-  void set_speed_hz(double speed_hz) noexcept override { kinematics_.set_speed_hz(speed_hz); }
-  /// Real-time safe. Once the state has gone non-finite it stays at the last finite state
-  /// (finite() is false) while time and angle go on.
-  void step(double dt_s, const AxisArray& current_ref_A) noexcept override;
   /// Real-time safe.
   [[nodiscard]] control::Measurement sample() noexcept override;
   [[nodiscard]] std::span<const std::string> signal_names() const noexcept override {
@@ -117,8 +113,6 @@ class RigidRotorPlant final : public Plant, public Linearisable, public CoilSwit
   [[nodiscard]] int touchdowns() const noexcept override {
     return counters_[0].count() + counters_[1].count();
   }
-  [[nodiscard]] bool finite() const noexcept override { return finite_; }
-  [[nodiscard]] double time_s() const noexcept override { return time_s_; }
 
   /// The state ordering above; inputs i_ref per axis; outputs the sensor-plane displacements.
   /// The gyroscopic terms make it depend on speed_hz.
@@ -133,7 +127,7 @@ class RigidRotorPlant final : public Plant, public Linearisable, public CoilSwit
   [[nodiscard]] int sub_steps() const noexcept { return rk4_.sub_steps(); }
 
  private:
-  void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept;
+  void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept override;
   /// One ExactLinearStep if the rotor stays clear of both rings over it; false (state
   /// untouched) if RK4 must take the period.
   bool advance_exact(double dt_s, const std::array<double, 4>& ref_A) noexcept;
@@ -154,7 +148,6 @@ class RigidRotorPlant final : public Plant, public Linearisable, public CoilSwit
   TouchdownBearing touchdown_;
   std::array<Unbalance, 2> unbalance_;  ///< at bearing planes A, B
   std::array<Sensor, 2> sensors_;       ///< planes A, B
-  RotorKinematics kinematics_;
   Rk4<kStates> rk4_;
   StagePhasors phasors_;
   ExactLinearStep<kStates, 5> exact_;  ///< inputs i_ref per axis, 1 (gravity)
@@ -164,8 +157,6 @@ class RigidRotorPlant final : public Plant, public Linearisable, public CoilSwit
   double force_beta_N_;
   std::array<ContactCounter, 2> counters_;
   State state_ = State::Zero();
-  double time_s_ = 0.0;
-  bool finite_ = true;
   std::array<Eigen::Vector2d, 2> energised_{Eigen::Vector2d::Ones(), Eigen::Vector2d::Ones()};
   bool any_coil_off_ = false;
   std::array<std::string, 4> axis_names_{"xA", "yA", "xB", "yB"};
