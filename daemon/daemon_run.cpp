@@ -22,6 +22,7 @@
 #include "daemon/config/plant_params.hpp"
 #include "daemon/records/event_log.hpp"
 #include "daemon/records/records.hpp"
+#include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "daemon/systemd_notify.hpp"
@@ -152,15 +153,20 @@ int run_daemon(const RunOptions& options) {
                                             cfg.plant->axis_names().end());
 
   SimRigConfig rig_config;
-  rig_config.spin_for_loop_faults = true;
   rig_config.delay_samples = cfg.computation_delay_samples;
-  SimRig rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
+  SimRig sim_rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
+  // Fault injection: a rig around the rig, on its clock. The loop faults are spun in real time,
+  // so the loop's own clock sees the overruns and stalls.
   std::unique_ptr<FaultInjector> faults;
+  std::unique_ptr<FaultRig> faulty_rig;
   if (cfg.fault_injection_enabled && !cfg.faults.empty()) {
-    faults = std::make_unique<FaultInjector>(cfg.faults, rig.axes(), cfg.seed);
-    rig.set_fault_injector(faults.get());
+    faults = std::make_unique<FaultInjector>(cfg.faults, sim_rig.axes(), cfg.seed);
+    faulty_rig = std::make_unique<FaultRig>(sim_rig, *faults,
+                                            dynamic_cast<plant::UnbalanceStep*>(&sim_rig.plant()),
+                                            FaultRigConfig{.spin_for_loop_faults = true});
     log(kWarning, "fault injection enabled: " + std::to_string(cfg.faults.size()) + " fault(s)");
   }
+  Rig& rig = faulty_rig ? static_cast<Rig&>(*faulty_rig) : sim_rig;
   supervisor::Supervisor supervisor(cfg.supervisor);
   auto commands = std::make_unique<CommandQueue>();
   auto events = std::make_unique<EventQueue>();

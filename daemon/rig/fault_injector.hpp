@@ -1,7 +1,7 @@
 #pragma once
-// Applies a list of FaultSpecs to what a rig reads and writes (SimRig calls it; the simulator
-// and the daemon's loop ask it for the loop faults). Everything is allocated at construction:
-// begin_period(), corrupt() and the queries are real-time safe.
+// Applies a list of FaultSpecs to what a rig reads and writes (FaultRig calls it around any
+// rig; a supervised simulation asks it for the loop faults). Everything is allocated at
+// construction: begin_period(), corrupt() and the queries are real-time safe.
 //
 // Order per period: begin_period(t) (which faults are active; stuck values are captured at
 // the first active period from the healthy reading), corrupt(sample) on the way in,
@@ -43,6 +43,7 @@ class FaultInjector {
   /// True while a stall is active: no period runs.
   [[nodiscard]] bool loop_stalled() const noexcept { return stalled_; }
 
+  [[nodiscard]] std::size_t axes() const noexcept { return axes_; }
   [[nodiscard]] std::size_t size() const noexcept { return faults_.size(); }
   [[nodiscard]] const FaultSpec& spec(std::size_t i) const noexcept { return faults_[i].spec; }
   /// Whether fault i is active this period, and whether it became active or ended just now.

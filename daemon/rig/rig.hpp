@@ -1,7 +1,8 @@
 #pragma once
 // The one interface the real-time loop drives hardware through. Backends: the sim rig (the
-// built-in plant, daemon/rig/sim_rig.hpp) and, later, the CAN rig. Every method is called from the
-// RT thread once per period and must be real-time safe.
+// built-in plant, daemon/rig/sim_rig.hpp) and, later, the CAN rig; the fault rig
+// (daemon/rig/fault_rig.hpp) wraps either. Every method is called from the RT thread once per
+// period and must be real-time safe.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -51,6 +52,9 @@ class Rig {
   [[nodiscard]] virtual RigHealth health() const noexcept = 0;
   /// "sim", "can": for logs and status.
   [[nodiscard]] virtual const char* backend() const noexcept = 0;
+  /// The rig's own clock [s], from 0 when it was opened: the sim rig's simulated plant time, a
+  /// hardware rig's time since it started. Fault schedules (FaultSpec::t_s) run on it.
+  [[nodiscard]] virtual double time_s() const noexcept = 0;
 };
 
 }  // namespace ambd::daemon

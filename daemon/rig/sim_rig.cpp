@@ -4,19 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "control/plant/unbalance_step.hpp"
-#include "daemon/rig/monotonic_clock.hpp"
-
 namespace ambd::daemon {
-namespace {
-
-void spin_for(double seconds) noexcept {
-  const double start_s = monotonic_s();
-  while (monotonic_s() - start_s < seconds) {
-  }
-}
-
-}  // namespace
 
 SimRig::SimRig(std::unique_ptr<plant::Plant> plant, double period_s, const SimRigConfig& config)
     : plant_(std::move(plant)), period_s_(period_s), config_(config) {
@@ -41,19 +29,7 @@ RigStatus SimRig::read(RigSample& sample) noexcept {
     ++health_.errors;
     return RigStatus::kDeactivate;
   }
-  if (injector_ != nullptr) injector_->begin_period(plant_->time_s());
   sample.measurement = plant_->sample();
-  if (injector_ != nullptr) {
-    injector_->corrupt(sample.measurement);
-    if (config_.spin_for_loop_faults) {
-      double spin_s = injector_->loop_extra_s();
-      for (std::size_t i = 0; i < injector_->size(); ++i) {
-        const FaultSpec& f = injector_->spec(i);
-        if (f.kind == FaultKind::kStall && injector_->started(i)) spin_s += f.duration_s;
-      }
-      if (spin_s > 0.0) spin_for(spin_s);
-    }
-  }
   sample.seq = ++seq_;
   sample.flagged_stale = false;
   return RigStatus::kOk;
@@ -91,15 +67,6 @@ RigStatus SimRig::write(const RigCommand& command) noexcept {
   }
   // A coil-biased bearing loses its bias (and negative stiffness) with its amplifiers.
   if (coil_switch_ != nullptr) coil_switch_->set_coils_energised(energised);
-  if (injector_ != nullptr) {
-    injector_->corrupt_command(now);
-    const FaultInjector::UnbalanceAdded u = injector_->unbalance();
-    if (u.changed) {
-      if (auto* p = dynamic_cast<plant::UnbalanceStep*>(plant_.get()); p != nullptr) {
-        (void)p->set_added_unbalance(u.eccentricity_m, u.phase_rad);
-      }
-    }
-  }
   applied_A_ = now;
   plant_->step(period_s_, now);
   return RigStatus::kOk;

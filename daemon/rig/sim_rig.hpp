@@ -11,15 +11,15 @@
 // axis has no magnetic force at all.
 //
 // The motor: the speed follows the command's setpoint with an acceleration limit (or, for a
-// scenario's speed profile, an imposed speed). Faults: an optional FaultInjector corrupts the
-// samples on the way in and the amplifier on the way out, and steps the plant's unbalance.
+// scenario's speed profile, an imposed speed). Faults: a FaultRig around this one
+// (daemon/rig/fault_rig.hpp), on this rig's clock, the plant's time; its unbalance steps go to
+// the plant (a plant::UnbalanceStep).
 #include <memory>
 #include <optional>
 #include <vector>
 
 #include "control/plant/coil_switch.hpp"
 #include "control/plant/plant.hpp"
-#include "daemon/rig/fault_injector.hpp"
 #include "daemon/rig/rig.hpp"
 
 namespace ambd::daemon {
@@ -27,10 +27,6 @@ namespace ambd::daemon {
 struct SimRigConfig {
   int delay_samples = 0;            ///< computation delay [periods], 0..16
   double motor_accel_hz_per_s = 0;  ///< |d speed / dt| of the sim motor; 0: follows at once
-  /// Loop faults as real time: read() busy-waits the overrun's extra_s each period and a
-  /// stall's duration_s once (ambd run; the loop's clock then sees real overruns). Off: the
-  /// caller plays them on a simulated clock (ambd simulate).
-  bool spin_for_loop_faults = false;
 };
 
 class SimRig final : public Rig {
@@ -43,11 +39,9 @@ class SimRig final : public Rig {
   RigStatus write(const RigCommand& command) noexcept override;
   [[nodiscard]] RigHealth health() const noexcept override { return health_; }
   [[nodiscard]] const char* backend() const noexcept override { return "sim"; }
+  /// The plant's simulated time: one period per write().
+  [[nodiscard]] double time_s() const noexcept override { return plant_->time_s(); }
 
-  /// Faults applied from the next period on (borrowed; null: none). Their clock is the plant's
-  /// simulated time: read() calls injector->begin_period(plant time). An unbalance fault needs
-  /// a plant that is a plant::UnbalanceStep (else it is ignored; the loaders refuse it).
-  void set_fault_injector(FaultInjector* injector) noexcept { injector_ = injector; }
   /// Real-time safe: impose the rotor speed (a scenario's speed profile); nullopt: the motor
   /// follows the command's setpoint again.
   void impose_speed_hz(std::optional<double> speed_hz) noexcept { imposed_speed_hz_ = speed_hz; }
@@ -62,7 +56,6 @@ class SimRig final : public Rig {
   std::unique_ptr<plant::Plant> plant_;
   double period_s_;
   SimRigConfig config_;
-  FaultInjector* injector_ = nullptr;
   plant::CoilSwitch* coil_switch_ = nullptr;  // the plant, if its coils carry the bias
   std::optional<double> imposed_speed_hz_;
   double motor_speed_hz_ = 0.0;

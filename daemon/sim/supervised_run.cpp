@@ -10,6 +10,7 @@
 #include "daemon/config/runout_table_json.hpp"
 #include "daemon/records/event_log.hpp"
 #include "daemon/rig/fault_injector.hpp"
+#include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/period_lateness.hpp"
 #include "daemon/rt/rt_loop.hpp"
@@ -103,7 +104,9 @@ SimulationResult run_supervised(Scenario& s) {
   plant::Plant& plant = rig.plant();
   const std::size_t axes = plant.axes();
   daemon::FaultInjector faults(s.faults, axes, s.seed);
-  rig.set_fault_injector(&faults);
+  // The faults around the sim rig, as the daemon puts them around its rig; the loop faults are
+  // played below on the simulated clock.
+  daemon::FaultRig faulty_rig(rig, faults, dynamic_cast<::ambd::plant::UnbalanceStep*>(&plant));
 
   control::Controller& controller = *s.controller;
   auto* compensation = dynamic_cast<control::CompensationControl*>(&controller);
@@ -116,7 +119,7 @@ SimulationResult run_supervised(Scenario& s) {
   daemon::LoopConfig loop_config = setup.loop;
   loop_config.rate_hz = s.control_rate_hz;
   daemon::RtLoop loop(
-      rig, controller, supervisor, loop_config,
+      faulty_rig, controller, supervisor, loop_config,
       daemon::LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
 
   // Signals: the sample the loop saw, the command it wrote, then the plant's truth signals.
@@ -162,7 +165,7 @@ SimulationResult run_supervised(Scenario& s) {
 
   auto step_held = [&] {
     daemon::RigCommand held = loop.last_command();
-    (void)rig.write(held);
+    (void)faulty_rig.write(held);
   };
 
   long k = 0;

@@ -1,8 +1,10 @@
 // Each injector of daemon/rig/fault_injector.hpp really happens: the sample, the command or the
-// plant shows it, only while it is active, and the healthy signal comes back after it.
+// plant shows it, only while it is active, and the healthy signal comes back after it; the
+// FaultRig (daemon/rig/fault_rig.hpp) applies them around any rig, the sim rig or another.
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 #include "allocation_counter.hpp"
 #include "control/plant/point_mass_plant.hpp"
 #include "daemon/rig/fault_injector.hpp"
+#include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
 
 namespace ambd::daemon {
@@ -152,8 +155,8 @@ TEST(FaultInjector, DeadAmplifierAndSaturationShowInTheCoilCurrent) {
   FaultInjector inj({dead, sat}, 2, 1);
   auto plant = std::make_unique<plant::PointMassPlant>(free_rotor(), 1);
   const plant::PointMassPlant& p = *plant;
-  SimRig rig(std::move(plant), kTs);
-  rig.set_fault_injector(&inj);
+  SimRig sim(std::move(plant), kTs);
+  FaultRig rig(sim, inj, nullptr);
   RigCommand cmd;
   cmd.coils_on = true;
   cmd.current_ref_A = {2.0, 2.0, 0.0, 0.0};
@@ -170,7 +173,7 @@ TEST(FaultInjector, DeadAmplifierAndSaturationShowInTheCoilCurrent) {
   run_to(100);  // in the fault
   EXPECT_NEAR(p.state()(4), 0.0, 1e-6);
   EXPECT_NEAR(p.state()(5), 0.5, 1e-6);
-  EXPECT_EQ(rig.applied_A()[0], 0.0);
+  EXPECT_EQ(sim.applied_A()[0], 0.0);
   EXPECT_NEAR(sample.measurement.current_A[1], 0.5, 1e-3);  // the current sensor sees it
   run_to(100);
   EXPECT_NEAR(p.state()(4), 2.0, 1e-6);
@@ -191,9 +194,10 @@ TEST(FaultInjector, UnbalanceStepAddsItsRotatingForce) {
   const plant::PointMassPlant& pf = *faulty;
   const plant::PointMassPlant& pc = *clean;
   FaultInjector inj({step}, 2, 1);
-  SimRig rig_f(std::move(faulty), kTs);
+  plant::PointMassPlant& stepped = *faulty;
+  SimRig sim_f(std::move(faulty), kTs);
+  FaultRig rig_f(sim_f, inj, &stepped);
   SimRig rig_c(std::move(clean), kTs);
-  rig_f.set_fault_injector(&inj);
   RigCommand cmd;
   cmd.speed_setpoint_hz = 200.0;
   RigSample s;
@@ -234,10 +238,8 @@ TEST(FaultInjector, LoopFaultsAreReportedAndSpunInRealTime) {
 
   // With spin_for_loop_faults the rig's read really takes the extra time.
   FaultInjector spun({overrun}, 2, 1);
-  SimRigConfig config;
-  config.spin_for_loop_faults = true;
-  SimRig rig(std::make_unique<plant::PointMassPlant>(free_rotor(), 1), kTs, config);
-  rig.set_fault_injector(&spun);
+  SimRig sim(std::make_unique<plant::PointMassPlant>(free_rotor(), 1), kTs);
+  FaultRig rig(sim, spun, nullptr, FaultRigConfig{.spin_for_loop_faults = true});
   RigSample s;
   timespec a{}, b{};
   clock_gettime(CLOCK_MONOTONIC, &a);
@@ -301,6 +303,88 @@ TEST(FaultInjector, EveryKindIsRealTimeSafe) {
   }
   EXPECT_EQ(counter.allocations(), 0u);
   EXPECT_EQ(counter.deallocations(), 0u);
+
+  // The same faults through a FaultRig around the sim rig: its read and write allocate nothing.
+  FaultInjector rig_faults(all, 2, 1);
+  auto plant = std::make_unique<plant::PointMassPlant>(free_rotor(), 1);
+  plant::PointMassPlant& rotor = *plant;
+  SimRig sim(std::move(plant), kTs);
+  FaultRig rig(sim, rig_faults, &rotor);
+  RigSample sample;
+  RigCommand command;
+  command.coils_on = true;
+  const test::AllocationCounter rig_counter;
+  for (long k = 0; k < 10000; ++k) {
+    (void)rig.read(sample);
+    (void)rig.write(command);
+  }
+  EXPECT_EQ(rig_counter.allocations(), 0u);
+  EXPECT_EQ(rig_counter.deallocations(), 0u);
+}
+
+// A rig as hardware would be, not the sim rig: a fixed healthy sample, the last command it was
+// given, and its own clock, one period per write.
+class BenchRig final : public Rig {
+ public:
+  [[nodiscard]] std::size_t axes() const noexcept override { return 2; }
+  RigStatus read(RigSample& s) noexcept override {
+    s.seq = ++seq_;
+    s.measurement.displacement_m = {10e-6, -20e-6, 0.0, 0.0};
+    s.measurement.current_A = {0.5, 0.25, 0.0, 0.0};
+    s.measurement.speed_hz = 50.0;
+    return RigStatus::kOk;
+  }
+  RigStatus write(const RigCommand& c) noexcept override {
+    last = c;
+    ++writes_;
+    return RigStatus::kOk;
+  }
+  [[nodiscard]] RigHealth health() const noexcept override { return {}; }
+  [[nodiscard]] const char* backend() const noexcept override { return "bench"; }
+  [[nodiscard]] double time_s() const noexcept override {
+    return static_cast<double>(writes_) * kTs;
+  }
+
+  RigCommand last{};
+
+ private:
+  std::uint64_t seq_ = 0;
+  long writes_ = 0;
+};
+
+TEST(FaultRig, CorruptsAnyRigsSampleAndCommandOnItsClockOnlyWhileActive) {
+  FaultSpec dead_y_probe = sensor_fault(FaultComponent::kDisplacementSensor, FaultKind::kOff, 1);
+  FaultSpec clipped_x = sensor_fault(FaultComponent::kAmplifier, FaultKind::kSaturation, 0);
+  clipped_x.limit_A = 0.5;
+  FaultInjector injector({dead_y_probe, clipped_x}, 2, 1);
+  BenchRig inner;
+  FaultRig rig(inner, injector, nullptr);
+  EXPECT_STREQ(rig.backend(), "bench");
+  RigCommand cmd;
+  cmd.coils_on = true;
+  cmd.current_ref_A = {2.0, -2.0, 0.0, 0.0};
+  RigSample s;
+  for (long k = 0; k < 300; ++k) {
+    ASSERT_EQ(rig.read(s), RigStatus::kOk);
+    EXPECT_EQ(s.measurement.displacement_m[1], in_fault(k) ? 0.0 : -20e-6) << k;
+    EXPECT_EQ(s.measurement.displacement_m[0], 10e-6) << k;  // the other axis
+    ASSERT_EQ(rig.write(cmd), RigStatus::kOk);
+    EXPECT_EQ(inner.last.current_ref_A[0], in_fault(k) ? 0.5 : 2.0) << k;
+    EXPECT_EQ(inner.last.current_ref_A[1], -2.0) << k;
+    EXPECT_TRUE(inner.last.coils_on);
+  }
+}
+
+TEST(FaultRig, RefusesAnUnbalanceFaultWithoutARotorToTakeIt) {
+  FaultSpec step;
+  step.component = FaultComponent::kUnbalance;
+  step.kind = FaultKind::kStep;
+  step.eccentricity_m = 1e-6;
+  FaultInjector injector({step}, 2, 1);
+  BenchRig inner;
+  EXPECT_THROW(FaultRig(inner, injector, nullptr), std::invalid_argument);
+  FaultInjector other_axes({}, 4, 1);
+  EXPECT_THROW(FaultRig(inner, other_axes, nullptr), std::invalid_argument);
 }
 
 }  // namespace

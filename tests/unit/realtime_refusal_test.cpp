@@ -18,9 +18,9 @@
 
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/json_reader.hpp"
+#include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/realtime_policy.hpp"
 #include "daemon/rt/rt_loop.hpp"
-#include "daemon/rig/sim_rig.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::daemon {
@@ -47,6 +47,7 @@ class HardwareLikeRig final : public Rig {
   RigStatus write(const RigCommand& command) noexcept override { return sim_.write(command); }
   [[nodiscard]] RigHealth health() const noexcept override { return sim_.health(); }
   [[nodiscard]] const char* backend() const noexcept override { return backend_; }
+  [[nodiscard]] double time_s() const noexcept override { return sim_.time_s(); }
 
  private:
   SimRig& sim_;

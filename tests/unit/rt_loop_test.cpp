@@ -5,14 +5,16 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "allocation_counter.hpp"
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/rig/fault_injector.hpp"
-#include "daemon/rt/rt_loop.hpp"
+#include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/rt_loop.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::daemon {
@@ -22,16 +24,23 @@ using supervisor::ControllerMode;
 using supervisor::OperatorCommand;
 using supervisor::State;
 
-// Everything the loop borrows, built from the daemon's default config.
+// Everything the loop borrows, built from the daemon's default config; the loop drives the sim
+// rig through a fault rig (no faults unless given), as ambd run does with fault injection on.
 struct Bench {
+  explicit Bench(const std::vector<FaultSpec>& faults = {})
+      : injector(faults, rig.axes(), 1),
+        faulty_rig(rig, injector, dynamic_cast<plant::UnbalanceStep*>(&rig.plant())) {}
+
   DaemonConfig config = load_daemon_config(std::string(AMBD_SOURCE_DIR) + "/config/ambd.json");
   SimRig rig{std::move(config.plant), 1.0 / config.loop.rate_hz};
+  FaultInjector injector;
+  FaultRig faulty_rig;
   supervisor::Supervisor supervisor{config.supervisor};
   std::unique_ptr<CommandQueue> commands = std::make_unique<CommandQueue>();
   std::unique_ptr<EventQueue> events = std::make_unique<EventQueue>();
   std::unique_ptr<TelemetryRing> telemetry = std::make_unique<TelemetryRing>();
   std::unique_ptr<StatusBox> status = std::make_unique<StatusBox>();
-  RtLoop loop{rig, *config.controller, supervisor, config.loop,
+  RtLoop loop{faulty_rig, *config.controller, supervisor, config.loop,
               LoopChannels{*commands, *events, *telemetry, *status}};
   long k = 0;
 
@@ -138,6 +147,7 @@ class RecordingRig final : public Rig {
   }
   RigHealth health() const noexcept override { return {}; }
   const char* backend() const noexcept override { return "recording"; }
+  double time_s() const noexcept override { return 0.0; }
   std::uint64_t seq = 0;
   RigCommand last{};
   bool all_finite = true;
@@ -194,16 +204,14 @@ TEST(RtLoop, LimiterClampsSlewsAndStopsNonFiniteCurrents) {
 }
 
 TEST(RtLoop, AFailedXSensorSwitchesOffTheXCoilsAndLandsOnY) {
-  Bench b;
+  FaultSpec nan_x;
+  nan_x.t_s = 1.0;
+  nan_x.kind = FaultKind::kGarbage;  // NaN on x from 1 s on
+  Bench b({nan_x});
   ASSERT_TRUE(b.commands->try_push(OperatorCommand::levitate()));
   b.run_for(1.0);
   ASSERT_EQ(b.loop.last_decision().state, State::kLevitated);
   b.drain();
-  FaultSpec nan_x;
-  nan_x.t_s = b.rig.plant().time_s();
-  nan_x.kind = FaultKind::kGarbage;  // NaN on x from now on
-  FaultInjector injector({nan_x}, 2, 1);
-  b.rig.set_fault_injector(&injector);
 
   const ::ambd::test::AllocationCounter counter;
   bool degraded = false;
@@ -228,7 +236,6 @@ TEST(RtLoop, AFailedXSensorSwitchesOffTheXCoilsAndLandsOnY) {
   EXPECT_EQ(b.loop.last_decision().state, State::kFaulted);  // landed: land ramp 0.3 s
   EXPECT_TRUE(b.loop.last_decision().failed_axes[0]);
   EXPECT_EQ(b.loop.counters().non_finite_commands, 0u);
-  b.rig.set_fault_injector(nullptr);
 }
 
 TEST(RtLoop, RepeatedSampleCountsAsBad) {
@@ -244,6 +251,7 @@ TEST(RtLoop, RepeatedSampleCountsAsBad) {
     RigStatus write(const RigCommand&) noexcept override { return RigStatus::kOk; }
     RigHealth health() const noexcept override { return {}; }
     const char* backend() const noexcept override { return "frozen"; }
+    double time_s() const noexcept override { return 0.0; }
   } rig;
   ScriptedController controller(2);
   supervisor::SupervisorConfig sc;
