@@ -119,13 +119,7 @@ void ModelBPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noe
     counter_.update(std::sqrt(s(0) * s(0) + s(3) * s(3)));
   };
 
-  const State before = state_;
-  rk4_.advance(derivative, dt_s, state_, after_sub_step);
-  if (!state_.allFinite()) {
-    // Keep the last finite state so nothing non-finite leaves; the run is flagged diverged.
-    state_ = before;
-    finite_ = false;
-  }
+  integrate_keeping_finite(state_, [&] { rk4_.advance(derivative, dt_s, state_, after_sub_step); });
 }
 
 control::Measurement ModelBPlant::sample() noexcept {

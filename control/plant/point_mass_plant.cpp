@@ -109,13 +109,7 @@ void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) 
     counter_.update(std::sqrt(s(0) * s(0) + s(1) * s(1)));
   };
 
-  const State before = state_;
-  rk4_.advance(derivative, dt_s, state_, after_sub_step);
-  if (!state_.allFinite()) {
-    // Keep the last finite state so nothing non-finite leaves; the run is flagged diverged.
-    state_ = before;
-    finite_ = false;
-  }
+  integrate_keeping_finite(state_, [&] { rk4_.advance(derivative, dt_s, state_, after_sub_step); });
 }
 
 bool PointMassPlant::advance_exact(double dt_s, double ref_x_A, double ref_y_A) noexcept {

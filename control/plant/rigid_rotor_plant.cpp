@@ -166,13 +166,7 @@ void RigidRotorPlant::advance_state(double dt_s, const AxisArray& current_ref_A)
     counters_[1].update(at_plane(s, -l_td).norm());
   };
 
-  const State before = state_;
-  rk4_.advance(derivative, dt_s, state_, after_sub_step);
-  if (!state_.allFinite()) {
-    // Keep the last finite state so nothing non-finite leaves; the run is flagged diverged.
-    state_ = before;
-    finite_ = false;
-  }
+  integrate_keeping_finite(state_, [&] { rk4_.advance(derivative, dt_s, state_, after_sub_step); });
 }
 
 bool RigidRotorPlant::clear_of_rings(const State& s, double limit_m) const noexcept {

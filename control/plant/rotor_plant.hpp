@@ -30,6 +30,19 @@ class RotorPlant : public Plant {
   /// as kinematics_ has them at the start; clears finite_ if the state leaves the finite.
   virtual void advance_state(double dt_s, const AxisArray& current_ref_A) noexcept = 0;
 
+  /// Real-time safe: integrate() advances state (the plant's RK4 step); if state did not stay
+  /// finite, the last finite one is kept, so nothing non-finite leaves, and the run is flagged
+  /// diverged (finite() false).
+  template <class State, class Integrate>
+  void integrate_keeping_finite(State& state, Integrate&& integrate) noexcept {
+    const State before = state;
+    integrate();
+    if (!state.allFinite()) {
+      state = before;
+      finite_ = false;
+    }
+  }
+
   RotorKinematics kinematics_;
   double time_s_ = 0.0;
   bool finite_ = true;
