@@ -19,7 +19,9 @@
 #include "control/controllers/compensation_control.hpp"
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/operator_script.hpp"
+#include "daemon/records/event_log.hpp"
 #include "daemon/records/records.hpp"
+#include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "daemon/systemd_notify.hpp"
@@ -48,22 +50,6 @@ std::string fixed(double v, int decimals) {
 
 std::string us(double s) {
   return std::to_string(static_cast<long>(s * 1e6 + 0.5)) + " us";
-}
-
-const char* notice_text(LoopNotice n) {
-  switch (n) {
-    case LoopNotice::kNone:
-      return "none";
-    case LoopNotice::kNonFiniteCommand:
-      return "non-finite current command zeroed";
-    case LoopNotice::kRigReadFailed:
-      return "rig read failed";
-    case LoopNotice::kRigWriteFailed:
-      return "rig write failed";
-    case LoopNotice::kOverrun:
-      return "overrun";
-  }
-  return "?";
 }
 
 // The main thread's side of the event queue: one log line per event.
@@ -100,7 +86,7 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
     case LoopEvent::Kind::kNotice:
       // Overruns can come in bursts on a loaded machine: log the first few, count the rest.
       if (e.notice == LoopNotice::kOverrun && ++overruns_logged > 10) return;
-      log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + notice_text(e.notice) +
+      log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + std::string(to_string(e.notice)) +
                         (e.notice == LoopNotice::kOverrun ? " by " + us(e.value) : ""));
       return;
   }
@@ -166,15 +152,20 @@ int run_daemon(const RunOptions& options) {
                                             cfg.plant->axis_names().end());
 
   SimRigConfig rig_config;
-  rig_config.spin_for_loop_faults = true;
   rig_config.delay_samples = cfg.computation_delay_samples;
-  SimRig rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
+  SimRig sim_rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
+  // Fault injection: a rig around the rig, on its clock. The loop faults are spun in real time,
+  // so the loop's own clock sees the overruns and stalls.
   std::unique_ptr<FaultInjector> faults;
+  std::unique_ptr<FaultRig> faulty_rig;
   if (cfg.fault_injection_enabled && !cfg.faults.empty()) {
-    faults = std::make_unique<FaultInjector>(cfg.faults, rig.axes(), cfg.seed);
-    rig.set_fault_injector(faults.get());
+    faults = std::make_unique<FaultInjector>(cfg.faults, sim_rig.axes(), cfg.seed);
+    faulty_rig = std::make_unique<FaultRig>(sim_rig, *faults,
+                                            dynamic_cast<plant::UnbalanceStep*>(&sim_rig.plant()),
+                                            FaultRigConfig{.spin_for_loop_faults = true});
     log(kWarning, "fault injection enabled: " + std::to_string(cfg.faults.size()) + " fault(s)");
   }
+  Rig& rig = faulty_rig ? static_cast<Rig&>(*faulty_rig) : sim_rig;
   supervisor::Supervisor supervisor(cfg.supervisor);
   auto commands = std::make_unique<CommandQueue>();
   auto events = std::make_unique<EventQueue>();
@@ -239,6 +230,18 @@ int run_daemon(const RunOptions& options) {
     }
   };
 
+  // Everything the loop has sent since the last call: events, telemetry, the newest status.
+  auto drain_channels = [&] {
+    LoopEvent e;
+    while (events->try_pop(e)) {
+      log_event(e, overruns_logged);
+      drain_event(e);
+    }
+    TelemetryRecord rec;
+    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
+    (void)status_box->try_read(status);
+  };
+
   auto begin_shutdown = [&](const std::string& why) {
     shutting_down = true;
     shutdown_at = Clock::now();
@@ -253,14 +256,7 @@ int run_daemon(const RunOptions& options) {
   for (;;) {
     const int sig = sigtimedwait(&signals, nullptr, &poll);
     const int wait_errno = errno;  // before anything below (logging, sd_notify) can change it
-    LoopEvent e;
-    while (events->try_pop(e)) {
-      log_event(e, overruns_logged);
-      drain_event(e);
-    }
-    TelemetryRecord rec;
-    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
-    (void)status_box->try_read(status);
+    drain_channels();
     records.after_batch(status);
     service.update(seconds_since(started), status);
 
@@ -308,14 +304,7 @@ int run_daemon(const RunOptions& options) {
   service.stopping(exit_code == 0 ? "exit" : "forced exit");
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out
-  LoopEvent e;
-  while (events->try_pop(e)) {
-    log_event(e, overruns_logged);
-    drain_event(e);
-  }
-  TelemetryRecord rec;
-  while (telemetry->try_pop(rec)) records.on_telemetry(rec);
-  (void)status_box->try_read(status);
+  drain_channels();
   records.finish(status, exit_code);
   log(kInfo, "stopped: " + status_line(status));
   log(kInfo, exit_code == 0 ? "exit 0" : "exit " + std::to_string(exit_code));

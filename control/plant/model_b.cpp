@@ -3,18 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "control/plant/param_checks.hpp"
+
 namespace ambd::plant {
 namespace {
-
-void require_positive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must be positive and finite");
-  }
-}
-
-void require_finite(double v, const char* what) {
-  if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be finite");
-}
 
 const ModelBParams& checked(const ModelBParams& p) {
   const HybridBearingParams& b = p.bearing;
@@ -43,8 +35,7 @@ const ModelBParams& checked(const ModelBParams& p) {
         "geometric centre");
   }
   require_positive(p.current_limit_A, "current_limit_A");
-  require_positive(p.touchdown.clearance_m, "touchdown.clearance_m");
-  require_positive(p.touchdown.slip_speed_m_s, "touchdown.slip_speed_m_s");
+  require_touchdown(p.touchdown);
   if (!(p.touchdown.clearance_m < b.air_gap_m)) {
     throw std::invalid_argument(
         "touchdown.clearance_m must be below the air gap: the ring, not "
@@ -52,9 +43,7 @@ const ModelBParams& checked(const ModelBParams& p) {
   }
   require_finite(p.unbalance_eccentricity_m, "unbalance_eccentricity_m");
   require_finite(p.unbalance_phase_rad, "unbalance_phase_rad");
-  if (p.sub_steps < 1 || p.sub_steps > kMaxSubSteps) {
-    throw std::invalid_argument("sub_steps must be in [1, " + std::to_string(kMaxSubSteps) + "]");
-  }
+  require_sub_steps(p.sub_steps);
   return p;
 }
 
@@ -104,14 +93,6 @@ void ModelBPlant::place_state(const State& state) noexcept {
   finite_ = state_.allFinite();
 }
 
-void ModelBPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  if (finite_) advance_state(dt_s, current_ref_A);
-  // Time and angle go on after a divergence, so a run to a fixed end time still ends.
-  kinematics_.advance(dt_s);
-  time_s_ += dt_s;
-}
-
 void ModelBPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
   const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);
@@ -138,13 +119,7 @@ void ModelBPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noe
     counter_.update(std::sqrt(s(0) * s(0) + s(3) * s(3)));
   };
 
-  const State before = state_;
-  rk4_.advance(derivative, dt_s, state_, after_sub_step);
-  if (!state_.allFinite()) {
-    // Keep the last finite state so nothing non-finite leaves; the run is flagged diverged.
-    state_ = before;
-    finite_ = false;
-  }
+  integrate_keeping_finite(state_, [&] { rk4_.advance(derivative, dt_s, state_, after_sub_step); });
 }
 
 control::Measurement ModelBPlant::sample() noexcept {

@@ -4,33 +4,20 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "control/plant/param_checks.hpp"
 #include "control/plant/ring_margin.hpp"
 
 namespace ambd::plant {
 namespace {
-
-void require_positive(double v, const char* what) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(what) + " must be positive and finite");
-  }
-}
-
-void require_finite(double v, const char* what) {
-  if (!std::isfinite(v)) throw std::invalid_argument(std::string(what) + " must be finite");
-}
 
 const PointMassParams& checked(const PointMassParams& p) {
   require_positive(p.mass_kg, "mass_kg");
   require_finite(p.k_x_N_m, "k_x_N_m");
   require_finite(p.k_i_N_A, "k_i_N_A");
   require_finite(p.gravity_m_s2, "gravity_m_s2");
-  require_positive(p.amplifier.time_constant_s, "amplifier.time_constant_s");
-  require_positive(p.amplifier.current_limit_A, "amplifier.current_limit_A");
-  require_positive(p.touchdown.clearance_m, "touchdown.clearance_m");
-  require_positive(p.touchdown.slip_speed_m_s, "touchdown.slip_speed_m_s");
-  if (p.sub_steps < 1 || p.sub_steps > kMaxSubSteps) {
-    throw std::invalid_argument("sub_steps must be in [1, " + std::to_string(kMaxSubSteps) + "]");
-  }
+  require_amplifier(p.amplifier);
+  require_touchdown(p.touchdown);
+  require_sub_steps(p.sub_steps);
   return p;
 }
 
@@ -84,14 +71,6 @@ void PointMassPlant::place_rotor(double x_m, double y_m, double vx_m_s, double v
   finite_ = state_.allFinite();
 }
 
-void PointMassPlant::step(double dt_s, const AxisArray& current_ref_A) noexcept {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
-  if (finite_) advance_state(dt_s, current_ref_A);
-  // Time and angle go on after a divergence, so a run to a fixed end time still ends.
-  kinematics_.advance(dt_s);
-  time_s_ += dt_s;
-}
-
 void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) noexcept {
   const double ref_x_A = amplifier_.limit_reference(current_ref_A[0]);
   const double ref_y_A = amplifier_.limit_reference(current_ref_A[1]);
@@ -130,13 +109,7 @@ void PointMassPlant::advance_state(double dt_s, const AxisArray& current_ref_A) 
     counter_.update(std::sqrt(s(0) * s(0) + s(1) * s(1)));
   };
 
-  const State before = state_;
-  rk4_.advance(derivative, dt_s, state_, after_sub_step);
-  if (!state_.allFinite()) {
-    // Keep the last finite state so nothing non-finite leaves; the run is flagged diverged.
-    state_ = before;
-    finite_ = false;
-  }
+  integrate_keeping_finite(state_, [&] { rk4_.advance(derivative, dt_s, state_, after_sub_step); });
 }
 
 bool PointMassPlant::advance_exact(double dt_s, double ref_x_A, double ref_y_A) noexcept {

@@ -6,13 +6,15 @@
 #include <memory>
 
 #include "control/controllers/compensation_control.hpp"
+#include "daemon/config/operator_script.hpp"
+#include "daemon/config/runout_table_json.hpp"
 #include "daemon/records/event_log.hpp"
 #include "daemon/rig/fault_injector.hpp"
-#include "daemon/config/operator_script.hpp"
-#include "daemon/sim/report_windows.hpp"
-#include "daemon/rt/rt_loop.hpp"
-#include "daemon/config/runout_table_json.hpp"
+#include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
+#include "daemon/rt/period_lateness.hpp"
+#include "daemon/rt/rt_loop.hpp"
+#include "daemon/sim/report_windows.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::sim {
@@ -21,8 +23,6 @@ namespace {
 using control::AxisArray;
 using supervisor::State;
 
-// As in the plain simulator: a sensed displacement this large means the run diverged.
-constexpr double kDivergedDisplacement_m = 0.01;
 // Loop notices of one kind reported as events, at most (the rest are counted).
 constexpr int kNoticeEventsPerKind = 20;
 
@@ -56,24 +56,8 @@ Event event_of(const daemon::LoopEvent& e) {
         out.detail["reason"] = std::string(supervisor::to_string(e.reply.reason));
       break;
     case daemon::LoopEvent::Kind::kNotice:
-      switch (e.notice) {
-        case daemon::LoopNotice::kNonFiniteCommand:
-          out.type = "non_finite_command";
-          break;
-        case daemon::LoopNotice::kRigReadFailed:
-          out.type = "rig_read_failed";
-          break;
-        case daemon::LoopNotice::kRigWriteFailed:
-          out.type = "rig_write_failed";
-          break;
-        case daemon::LoopNotice::kOverrun:
-          out.type = "overrun";
-          out.detail["late_s"] = e.value;
-          break;
-        case daemon::LoopNotice::kNone:
-          out.type = "notice";
-          break;
-      }
+      out.type = std::string(daemon::to_string(e.notice));
+      if (e.notice == daemon::LoopNotice::kOverrun) out.detail["late_s"] = e.value;
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrated:
     case daemon::LoopEvent::Kind::kRunoutCalibrationUnsettled:
@@ -124,7 +108,9 @@ SimulationResult run_supervised(Scenario& s) {
   plant::Plant& plant = rig.plant();
   const std::size_t axes = plant.axes();
   daemon::FaultInjector faults(s.faults, axes, s.seed);
-  rig.set_fault_injector(&faults);
+  // The faults around the sim rig, as the daemon puts them around its rig; the loop faults are
+  // played below on the simulated clock.
+  daemon::FaultRig faulty_rig(rig, faults, dynamic_cast<::ambd::plant::UnbalanceStep*>(&plant));
 
   control::Controller& controller = *s.controller;
   auto* compensation = dynamic_cast<control::CompensationControl*>(&controller);
@@ -137,7 +123,7 @@ SimulationResult run_supervised(Scenario& s) {
   daemon::LoopConfig loop_config = setup.loop;
   loop_config.rate_hz = s.control_rate_hz;
   daemon::RtLoop loop(
-      rig, controller, supervisor, loop_config,
+      faulty_rig, controller, supervisor, loop_config,
       daemon::LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
 
   // Signals: the sample the loop saw, the command it wrote, then the plant's truth signals.
@@ -183,7 +169,7 @@ SimulationResult run_supervised(Scenario& s) {
 
   auto step_held = [&] {
     daemon::RigCommand held = loop.last_command();
-    (void)rig.write(held);
+    (void)faulty_rig.write(held);
   };
 
   long k = 0;
@@ -229,13 +215,9 @@ SimulationResult run_supervised(Scenario& s) {
       }
       loop.period(t);
       // The loop's own work takes no simulated time; an overrun fault adds its extra time.
-      const double late_s = faults.loop_extra_s() - Ts;
-      if (faults.loop_extra_s() > 0.0) {
-        loop.record_timing(late_s, t);
-        if (late_s > 0.0) hold_periods = static_cast<long>(late_s / Ts);
-      } else {
-        loop.record_timing(-Ts, t);
-      }
+      const daemon::PeriodLateness lateness = daemon::lateness_of(faults.loop_extra_s(), Ts);
+      loop.record_timing(lateness.late_s, t);
+      hold_periods = lateness.skipped;
       for (std::size_t i = 0; i < faults.size(); ++i) {
         if (!faults.started(i) && !faults.ended(i)) continue;
         const daemon::FaultSpec& f = faults.spec(i);

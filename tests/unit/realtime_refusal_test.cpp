@@ -48,6 +48,7 @@ class HardwareLikeRig final : public Rig {
   RigStatus write(const RigCommand& command) noexcept override { return sim_.write(command); }
   [[nodiscard]] RigHealth health() const noexcept override { return sim_.health(); }
   [[nodiscard]] const char* backend() const noexcept override { return backend_; }
+  [[nodiscard]] double time_s() const noexcept override { return sim_.time_s(); }
 
  private:
   SimRig& sim_;
