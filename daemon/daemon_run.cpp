@@ -19,8 +19,9 @@
 #include "control/controllers/compensation_control.hpp"
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/operator_script.hpp"
-#include "daemon/config/plant_params.hpp"
+#include "daemon/records/event_log.hpp"
 #include "daemon/records/records.hpp"
+#include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "daemon/systemd_notify.hpp"
@@ -57,22 +58,6 @@ std::string us(double s) {
   return std::to_string(static_cast<long>(s * 1e6 + 0.5)) + " us";
 }
 
-const char* notice_text(LoopNotice n) {
-  switch (n) {
-    case LoopNotice::kNone:
-      return "none";
-    case LoopNotice::kNonFiniteCommand:
-      return "non-finite current command zeroed";
-    case LoopNotice::kRigReadFailed:
-      return "rig read failed";
-    case LoopNotice::kRigWriteFailed:
-      return "rig write failed";
-    case LoopNotice::kOverrun:
-      return "overrun";
-  }
-  return "?";
-}
-
 // The main thread's side of the event queue: one log line per event.
 void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
   switch (e.kind) {
@@ -107,7 +92,7 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
     case LoopEvent::Kind::kNotice:
       // Overruns can come in bursts on a loaded machine: log the first few, count the rest.
       if (e.notice == LoopNotice::kOverrun && ++overruns_logged > 10) return;
-      log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + notice_text(e.notice) +
+      log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + std::string(to_string(e.notice)) +
                         (e.notice == LoopNotice::kOverrun ? " by " + us(e.value) : ""));
       return;
   }
@@ -174,8 +159,8 @@ bool coils_off_and_settled(const LoopStatus& s) {
 }  // namespace
 
 int run_daemon(const RunOptions& options) {
-  const std::string path = resolve_repo_path(
-      options.config_path.empty() ? std::string(kDefaultConfigFile) : options.config_path);
+  const std::string path =
+      options.config_path.empty() ? std::string(kDefaultConfigFile) : options.config_path;
   DaemonConfig cfg = load_daemon_config(path);  // ConfigError: nothing energised yet
   const std::optional<double> duration_s = options.duration_s ? options.duration_s : cfg.duration_s;
   log(kInfo, "config " + path + ": sim rig, " + std::to_string(cfg.plant->axes()) + " axes, " +
@@ -185,7 +170,7 @@ int run_daemon(const RunOptions& options) {
   // (exit 2) before anything is energised.
   apply_directory_overrides(cfg.records, options.log_dir, options.state_dir,
                             std::getenv("LOGS_DIRECTORY"), std::getenv("STATE_DIRECTORY"));
-  Records records(cfg.records, cfg.loop.rate_hz, cfg.plant->axes(), path);
+  Records records(cfg.records, cfg.loop.rate_hz, cfg.plant->axis_names(), path);
   log(kInfo, "records: event log " + records.event_log_path().string() + ", state " +
                  records.state_dir().string());
 
@@ -218,15 +203,20 @@ int run_daemon(const RunOptions& options) {
                                             cfg.plant->axis_names().end());
 
   SimRigConfig rig_config;
-  rig_config.spin_for_loop_faults = true;
   rig_config.delay_samples = cfg.computation_delay_samples;
-  SimRig rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
+  SimRig sim_rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
+  // Fault injection: a rig around the rig, on its clock. The loop faults are spun in real time,
+  // so the loop's own clock sees the overruns and stalls.
   std::unique_ptr<FaultInjector> faults;
+  std::unique_ptr<FaultRig> faulty_rig;
   if (cfg.fault_injection_enabled && !cfg.faults.empty()) {
-    faults = std::make_unique<FaultInjector>(cfg.faults, rig.axes(), cfg.seed);
-    rig.set_fault_injector(faults.get());
+    faults = std::make_unique<FaultInjector>(cfg.faults, sim_rig.axes(), cfg.seed);
+    faulty_rig = std::make_unique<FaultRig>(sim_rig, *faults,
+                                            dynamic_cast<plant::UnbalanceStep*>(&sim_rig.plant()),
+                                            FaultRigConfig{.spin_for_loop_faults = true});
     log(kWarning, "fault injection enabled: " + std::to_string(cfg.faults.size()) + " fault(s)");
   }
+  Rig& rig = faulty_rig ? static_cast<Rig&>(*faulty_rig) : sim_rig;
   supervisor::Supervisor supervisor(cfg.supervisor);
   auto commands = std::make_unique<CommandQueue>();
   auto events = std::make_unique<EventQueue>();
@@ -318,6 +308,18 @@ int run_daemon(const RunOptions& options) {
     if (e.kind == LoopEvent::Kind::kReply) (void)inbox.deliver(e.reply);
   };
 
+  // Everything the loop has sent since the last call: events, telemetry, the newest status.
+  auto drain_channels = [&] {
+    LoopEvent e;
+    while (events->try_pop(e)) {
+      log_event(e, overruns_logged);
+      drain_event(e);
+    }
+    TelemetryRecord rec;
+    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
+    (void)status_box->try_read(status);
+  };
+
   auto begin_shutdown = [&](const std::string& why) {
     shutting_down = true;
     shutdown_at = Clock::now();
@@ -333,14 +335,7 @@ int run_daemon(const RunOptions& options) {
   for (;;) {
     const int sig = sigtimedwait(&signals, nullptr, &poll);
     const int wait_errno = errno;  // before anything below (logging, sd_notify) can change it
-    LoopEvent e;
-    while (events->try_pop(e)) {
-      log_event(e, overruns_logged);
-      drain_event(e);
-    }
-    TelemetryRecord rec;
-    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
-    (void)status_box->try_read(status);
+    drain_channels();
     records.after_batch(status);
     board.publish(status, records.counters());
     service.update(seconds_since(started), status);
@@ -393,14 +388,7 @@ int run_daemon(const RunOptions& options) {
   if (server) server->stop();
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out
-  LoopEvent e;
-  while (events->try_pop(e)) {
-    log_event(e, overruns_logged);
-    drain_event(e);
-  }
-  TelemetryRecord rec;
-  while (telemetry->try_pop(rec)) records.on_telemetry(rec);
-  (void)status_box->try_read(status);
+  drain_channels();
   board.publish(status, records.counters());
   records.finish(status, exit_code);
   log(kInfo, "stopped: " + status_line(status));

@@ -10,6 +10,7 @@
 #include "daemon/config/daemon_config.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/plant_params.hpp"
+#include "daemon/config_command.hpp"
 #include "daemon/ctl.hpp"
 #include "daemon/daemon_run.hpp"
 #include "daemon/sim/build_version.hpp"
@@ -103,9 +104,8 @@ int analyze_harmonic(const std::string& scenario_path, double speed_hz, const Ha
 }
 
 int check_config(const std::string& path) {
-  const std::string resolved = ambd::daemon::resolve_repo_path(path);
-  const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(resolved);
-  std::cerr << "<6>ambd: " << resolved << ": ok (" << c.plant->axes() << " axes, " << c.loop.rate_hz
+  const ambd::daemon::DaemonConfig c = ambd::daemon::load_daemon_config(path);
+  std::cerr << "<6>ambd: " << path << ": ok (" << c.plant->axes() << " axes, " << c.loop.rate_hz
             << " Hz)\n";
   return 0;
 }
@@ -192,6 +192,26 @@ int main(int argc, char** argv) {
       app.add_subcommand("check-config", "Validate a daemon config; exit 2 with file:line:key");
   check_cmd->add_option("file", check_path, "daemon config (JSON)")->required();
 
+  std::string effective_path;
+  bool print_schema = false;
+  CLI::App* config_cmd = app.add_subcommand(
+      "config",
+      "Print a daemon config with every default filled in, or the schema (docs/config.md)");
+  CLI::Option* effective_opt = config_cmd->add_option(
+      "--effective", effective_path,
+      "daemon config: print it as it loads, every default filled in (JSON check-config accepts)");
+  CLI::Option* schema_opt = config_cmd->add_flag(
+      "--schema", print_schema,
+      "print docs/config.md: every key the readers ask for in the shipped files");
+  std::string schema_config_dir = "config";
+  config_cmd
+      ->add_option("--config-dir", schema_config_dir,
+                   "with --schema: the folder of the shipped files (default: config, the "
+                   "repository's, from its root)")
+      ->needs(schema_opt);
+  effective_opt->excludes(schema_opt);
+  config_cmd->require_option(1, 2);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -209,6 +229,14 @@ int main(int argc, char** argv) {
     if (*analyze_cmd) return analyze(scenario_path, analyze_speed_hz);
     if (*check_cmd) return check_config(check_path);
     if (*ctl_cmd) return ambd::daemon::run_ctl(ctl_options);
+    if (*config_cmd && print_schema) {
+      std::cout << ambd::daemon::schema_markdown(schema_config_dir);
+      return 0;
+    }
+    if (*config_cmd) {
+      std::cout << ambd::daemon::effective_config_text(effective_path);
+      return 0;
+    }
     if (*run_cmd) {
       if (*duration_opt) run_options.duration_s = run_duration_s;
       if (*web_port_opt) run_options.web_port = run_web_port;

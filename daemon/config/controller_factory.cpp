@@ -224,7 +224,7 @@ std::unique_ptr<control::Controller> make_decoupled_lqr(ObjectReader& section,
   const control::AxisArray bias = read_bias(section, axes);
   auto d = section.object("decoupled_lqr");
   const std::vector<daemon::ParamSpec> specs = daemon::model_b_param_specs();
-  const std::string path = daemon::resolve_repo_path(d.string("plant_params"));
+  const std::string path = d.file_path("plant_params");
   daemon::PlantParamSet nominal = daemon::load_plant_params(path, "B", specs, true);
   if (auto overrides = d.optional_object("overrides")) {
     daemon::apply_overrides(*overrides, specs, nominal);
@@ -265,6 +265,7 @@ std::unique_ptr<control::Controller> make_decoupled_lqr(ObjectReader& section,
 
 std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std::size_t axes,
                                                      double control_period_s) {
+  section.schema_section("controller");
   skip_documentation(section);
   const std::string kind =
       section.choice("kind", {"pid", "compound", "decoupled_lqr", "generalized_notch"});
@@ -278,6 +279,14 @@ std::unique_ptr<control::Controller> make_controller(ObjectReader& section, std:
   }
   auto controller = std::make_unique<control::PidController>(axes, gains, control_period_s);
   (void)controller->set_bias(read_bias(section, axes));
+  return controller;
+}
+
+std::unique_ptr<control::Controller> read_controller_value(ObjectReader& root, std::size_t axes,
+                                                           double control_period_s) {
+  ObjectReader section = root.object_or_file("controller");
+  auto controller = make_controller(section, axes, control_period_s);
+  section.finish();
   return controller;
 }
 

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "control/controllers/controller.hpp"
 #include "control/plant/plant.hpp"
 #include "daemon/config/records_config.hpp"
@@ -19,7 +21,8 @@
 
 namespace ambd::daemon {
 
-/// The default config path (relative to the repository root or the working directory).
+/// The default config path, relative to the working directory (the repository root in a
+/// checkout; the package's unit passes --config /etc/ambd/ambd.json).
 inline constexpr const char* kDefaultConfigFile = "config/ambd.json";
 
 struct DaemonConfig {
@@ -43,7 +46,10 @@ struct DaemonConfig {
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on
-/// anything wrong, unknown keys included.
-[[nodiscard]] DaemonConfig load_daemon_config(const std::string& path);
+/// anything wrong, unknown keys included. With effective, writes there the config as it was
+/// read, every default filled in and the controller and supervisor sections inline (`ambd
+/// config --effective`): a config that loads to this one.
+[[nodiscard]] DaemonConfig load_daemon_config(const std::string& path,
+                                              nlohmann::ordered_json* effective = nullptr);
 
 }  // namespace ambd::daemon

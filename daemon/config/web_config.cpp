@@ -1,11 +1,13 @@
 #include "daemon/config/web_config.hpp"
 
+#include <optional>
+
 namespace ambd::daemon {
 
 WebConfig read_web_config(config::ObjectReader& root) {
   WebConfig c;
-  auto section = root.optional_object("web");
-  if (!section) return c;
+  // Absent: the defaults, written out all the same (docs/config.md, `ambd config --effective`).
+  auto section = std::make_optional(root.object_or_empty("web"));
   c.enabled = section->boolean("enabled", c.enabled);
   c.address = section->string("address", c.address);
   if (c.address.empty()) section->fail("address", "must not be empty");

@@ -1,6 +1,5 @@
 #include "daemon/records/records.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +12,7 @@
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/runout_table_json.hpp"
 #include "daemon/records/atomic_file.hpp"
+#include "daemon/rig/monotonic_clock.hpp"
 
 namespace ambd::daemon {
 namespace {
@@ -39,18 +39,12 @@ Counters load_or_zero(const fs::path& path) {
   return load_counters(path).value_or(Counters{});
 }
 
-double monotonic_s() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
-}
-
 }  // namespace
 
-Records::Records(const RecordsConfig& config, double rate_hz, std::size_t axes,
-                 const std::string& config_file) try
+Records::Records(const RecordsConfig& config, double rate_hz,
+                 std::span<const std::string> axis_names, const std::string& config_file) try
     : config_(config),
-      axes_(axes),
+      axis_names_(axis_names.begin(), axis_names.end()),
       log_dir_(prepare_dir(config.log_dir, "log_dir")),
       state_dir_(prepare_dir(config.state_dir, "state_dir")),
       counters_path_(state_dir_ / kCountersName),
@@ -213,7 +207,7 @@ void Records::write_capture(PendingCapture p, std::vector<TelemetryRecord> recor
   f["to_t_s"] = round_ns(records.empty() ? p.t_s : records.back().t_s);
   f["missing_periods"] = missing_periods(records);
   try {
-    const std::string csv = capture_csv(records, axes_);
+    const std::string csv = capture_csv(records, axis_names_);
     write_file_atomically(p.file, csv);
     f["bytes"] = csv.size();
     f["write_s"] =

@@ -122,7 +122,7 @@ class Daemon {
 };
 
 std::string config_with_web(const fs::path& dir, const nlohmann::json& web) {
-  nlohmann::json cfg = ambd::test::read_json_file(ambd::test::repo_path("config/ambd.json"));
+  nlohmann::json cfg = ambd::test::read_shipped_json("config/ambd.json");
   cfg["web"] = web;
   const fs::path p = dir / "ambd.json";
   ambd::test::write_json_file(p, cfg);
