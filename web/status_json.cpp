@@ -47,7 +47,7 @@ nlohmann::ordered_json status_json(const StatusSnapshot& s,
   j["current_ref_A"] = per_axis(l.current_ref_A, axis_names);
   j["loop"] = {
       {"running", l.running},
-      {"rate_hz", s.rate_hz},
+      {"control_rate_hz", s.rate_hz},
       {"realtime", l.realtime},
       {"priority", l.priority},
       {"t_s", l.t_s},

@@ -165,7 +165,7 @@ TEST(WebApiCli, StatusCommandsErrorsAndTheLoopKeepsRunning) {
   const Reply s = status(port);
   ASSERT_EQ(s.status, 200) << s.body;
   EXPECT_EQ(s.json()["state"], "idle");
-  EXPECT_EQ(s.json()["loop"]["rate_hz"], 10000.0);
+  EXPECT_EQ(s.json()["loop"]["control_rate_hz"], 10000.0);
   EXPECT_TRUE(s.json()["snapshot"].contains("time"));
   expect_loop_runs(port);
 
