@@ -13,6 +13,9 @@ packages=(
   libsystemd-dev       # sd_notify: READY/STATUS/WATCHDOG to systemd
   systemd              # systemd-analyze: the test that verifies config/ambd.service
   rt-tests             # cyclictest: tests/bench/latency_vs_cyclictest.sh
+  qemu-system-x86      # the ctest systemd_vm: boots Debian 12 with systemd as PID 1 (tests/systemd/vm/)
+  mmdebstrap           # ... its root fs, from the Debian mirror apt uses here
+  e2fsprogs            # ... as an ext4 image (mkfs.ext4 -d)
 )
 
 missing=()
@@ -31,5 +34,5 @@ echo "setup-deps: installing ${missing[*]}"
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+"${sudo_cmd[@]}" apt-get update -qq -o DPkg::Lock::Timeout=600
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends -o DPkg::Lock::Timeout=600 "${missing[@]}"

@@ -27,6 +27,23 @@ add_test(NAME systemd_unit
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/systemd/check_unit.sh $<TARGET_FILE:ambd>
                  ${PROJECT_SOURCE_DIR}/config)
 
+# config/ambd.service under a real systemd: a Debian 12 VM (qemu) boots with systemd as PID 1,
+# the build is installed there and service_checks.sh checks the running service. The image is
+# built once into AMBD_SYSTEMD_VM_DIR (1.5-6 min, ~120 MB from the Debian mirror) and reused.
+set(AMBD_SYSTEMD_VM_DIR "${CMAKE_BINARY_DIR}/systemd-vm" CACHE PATH
+    "Where the ctest systemd_vm keeps its Debian 12 VM image (built on first use)")
+set(AMBD_SYSTEMD_VM_TEST ${CMAKE_CURRENT_SOURCE_DIR}/systemd/vm/systemd_vm_test.sh)
+# The image build is mostly downloads and dpkg: started first (COST), beside the other tests.
+add_test(NAME systemd_vm_image COMMAND bash ${AMBD_SYSTEMD_VM_TEST} image ${AMBD_SYSTEMD_VM_DIR})
+set_tests_properties(systemd_vm_image PROPERTIES LABELS systemd-vm FIXTURES_SETUP systemd_vm_image
+                                                 TIMEOUT 1200 COST 10000 SKIP_RETURN_CODE 77)
+# The VM's two emulated CPUs take both cores: it runs alone (RUN_SERIAL), so that neither it nor
+# the other tests run on a machine loaded by the other.
+add_test(NAME systemd_vm COMMAND bash ${AMBD_SYSTEMD_VM_TEST} run ${CMAKE_BINARY_DIR}
+                                 ${AMBD_SYSTEMD_VM_DIR})
+set_tests_properties(systemd_vm PROPERTIES LABELS systemd-vm FIXTURES_REQUIRED systemd_vm_image
+                                           TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
 add_test(NAME no_merge_markers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/repo/no_merge_markers.sh ${PROJECT_SOURCE_DIR})
 

@@ -15,8 +15,8 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 
 # The directives issue 5 asks for, each present.
-for d in Type=notify NotifyAccess=main WatchdogSec= Restart=on-failure LimitRTPRIO= \
-         LimitMEMLOCK=infinity RestrictRealtime=no StateDirectory= LogsDirectory= User=ambd \
+for d in Type=notify NotifyAccess=main WatchdogSec= Restart=on-failure RestartPreventExitStatus=2 \
+         LimitRTPRIO= LimitMEMLOCK=infinity RestrictRealtime=no StateDirectory= LogsDirectory= User=ambd \
          NoNewPrivileges=yes ProtectSystem=strict ProtectHome=yes PrivateTmp=yes; do
   grep -q "^$d" "$unit" || { echo "FAIL: $unit has no $d"; exit 1; }
 done
