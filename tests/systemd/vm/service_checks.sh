@@ -14,14 +14,22 @@ fail() {
   echo "FAIL - $*"
   failures=$((failures + 1))
 }
-# check NAME COMMAND...: ok or FAIL with the command's output.
+# check NAME COMMAND...: ok, or FAIL with the command's output (and status 1).
 check() {
   local name=$1 out
   shift
   if out=$("$@" 2>&1); then ok "$name"; else
     fail "$name"
     [ -z "$out" ] || sed 's/^/       /' <<<"$out"
+    return 1
   fi
+}
+# require NAME COMMAND...: a check the rest depends on; on failure, the journal and exit 1.
+require() {
+  check "$@" && return 0
+  echo "# nothing further can be checked; the journal of ambd.service:"
+  journalctl -q -o cat -u ambd --no-pager | tail -n 30 | sed 's/^/       /'
+  exit 1
 }
 prop() { systemctl show -P "$1" ambd; }
 now_s() { cut -d' ' -f1 /proc/uptime; }
@@ -114,7 +122,7 @@ section "1. READY and STATUS"
 # --- 1. READY and STATUS, as the shipped unit starts it ------------------------------------
 c=$(cursor)
 t0=$(now_s)
-check "systemctl start ambd returns (READY=1)" systemctl start ambd
+require "systemctl start ambd returns (READY=1)" systemctl start ambd
 echo "# start took $(since "$t0") s"
 check "active (running)" equals "$(prop ActiveState)/$(prop SubState)" active/running
 check "STATUS= from the daemon: idle, SCHED_FIFO 80" status_is '^idle, zone [A-D], SCHED_FIFO 80$'
