@@ -62,7 +62,6 @@ ambd_room(ambd_rt DIRS daemon/rt PUBLIC ambd_controllers ambd_supervisor ambd_ri
 # daemon/config, daemon/records, daemon/sim: off the RT thread (JSON, files, the simulator).
 ambd_room(ambd_config DIRS daemon/config
           PUBLIC ambd_rt ambd_design nlohmann_json::nlohmann_json)
-target_compile_definitions(ambd_config PUBLIC AMBD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 ambd_room(ambd_records DIRS daemon/records PUBLIC ambd_config)
 ambd_room(ambd_sim DIRS daemon/sim PUBLIC ambd_config ambd_records)
 
@@ -72,14 +71,7 @@ ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim PRIVATE PkgConfig::LIBSYSTEMD)
 add_executable(ambd daemon/main.cpp)
 target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)
 
-# `cmake --install build/release` (prefix /usr/local, which config/ambd.service assumes): the
-# binary, the shipped configs the service starts with, the unit and its sysusers.d entry.
-# Creating the user and enabling the unit are left to the operator (docs/daemon.md, "Install").
-install(TARGETS ambd RUNTIME DESTINATION bin)
-install(DIRECTORY config/ DESTINATION share/ambd/config FILES_MATCHING PATTERN "*.json")
-install(FILES config/ambd.service DESTINATION lib/systemd/system)
-install(FILES config/ambd-sysusers.conf DESTINATION lib/sysusers.d RENAME ambd.conf)
-install(FILES docs/daemon.md DESTINATION share/doc/ambd)
+include(packaging/package.cmake)
 
 if(AMBD_BUILD_TESTS)
   enable_testing()

@@ -1,11 +1,11 @@
 #!/bin/bash
 # Runs inside the VM (tests/systemd/vm/run_vm.sh), as root, under a real systemd (PID 1): installs
-# ambd from /payload as a package would and checks config/ambd.service on the real service:
+# the ambd package from /payload and checks config/ambd.service on the real service:
 # READY and STATUS, SCHED_FIFO through LimitRTPRIO as the non-root user ambd under the sandbox,
 # StateDirectory/LogsDirectory, a landing on `systemctl stop` within TimeoutStopSec, a frozen RT
 # thread starving the watchdog (restarted, back up idle, records kept), exit code 2 not
 # restarted. Prints one "ok"/"FAIL" line per check; exits 1 if any failed.
-# /payload holds either ambd_*.deb (dpkg -i) or stage/ (a `cmake --install` DESTDIR tree).
+# /payload holds the package, ambd_<version>_amd64.deb.
 set -uo pipefail
 
 failures=0
@@ -55,16 +55,11 @@ state_is() { [ "$(prop ActiveState)" = "$1" ]; }
 status_is() { matches "$(prop StatusText)" "$1"; }
 
 t_script=$(now_s)
-# --- install, as the package does ---------------------------------------------------------
-shopt -s nullglob
-debs=(/payload/ambd_*.deb)
-if [ ${#debs[@]} -gt 0 ]; then
-  echo "# installing ${debs[0]##*/} with dpkg -i"
-  check "dpkg -i ${debs[0]##*/}" dpkg -i "${debs[0]}"
-else
-  echo "# installing the cmake --install tree /payload/stage"
-  cp -R --preserve=mode,timestamps /payload/stage/. / && systemd-sysusers && systemctl daemon-reload
-fi
+# --- install the package -------------------------------------------------------------------
+deb=$(ls /payload/ambd_*.deb)
+echo "# dpkg -i ${deb##*/}"
+require "dpkg -i ${deb##*/}" dpkg -i "$deb"
+check "installed, not started (the operator starts it)" equals "$(prop ActiveState)" inactive
 check "user ambd exists (sysusers)" id ambd
 unit_path=$(prop FragmentPath)
 check "systemd loads the unit ($unit_path)" equals "$(prop LoadState)" loaded
@@ -115,7 +110,7 @@ seconds() {
 }
 restart_s=$(seconds RestartUSec)
 timeout_stop_s=$(seconds TimeoutStopUSec)
-echo "# WatchdogSec $(prop WatchdogUSec), RestartSec $(prop RestartUSec), TimeoutStopSec $(prop TimeoutStopUSec)"
+echo "# RestartSec $(prop RestartUSec), TimeoutStopSec $(prop TimeoutStopUSec)"
 
 section() { echo "# $* (at $(since "$t_script") s)"; }
 section "1. READY and STATUS"

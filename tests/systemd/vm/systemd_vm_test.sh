@@ -2,9 +2,8 @@
 # The ctests `systemd_vm_image` and `systemd_vm` (label systemd-vm): config/ambd.service under a
 # real systemd (docs/daemon.md, "Under a real systemd").
 #   systemd_vm_test.sh image VM_DIR       builds the Debian 12 VM image into VM_DIR, or reuses it
-#   systemd_vm_test.sh run BUILD_DIR VM_DIR   installs the build into a payload directory as
-#       `cmake --install` does (prefix /usr/local, which the unit names), boots the VM and runs
-#       service_checks.sh in it
+#   systemd_vm_test.sh run BUILD_DIR VM_DIR   packs the build's .deb (cpack -G DEB; the ambd
+#       target built), boots the VM with it and runs service_checks.sh there
 # Needs root (the image build: mmdebstrap, chroot) and, for the first image, a Debian mirror;
 # without root it exits 77 (ctest: skipped). Env: TIMEOUT (the VM run, s, default 600) and the
 # SYSTEMD_VM_* settings of setup_image.sh and run_vm.sh.
@@ -32,7 +31,11 @@ case $mode in
     payload=$build/systemd-vm-payload
     rm -rf "$payload"
     mkdir -p "$payload"
-    DESTDIR=$payload/stage cmake --install "$build" --prefix /usr/local >/dev/null
+    # The Debian package, as a user installs it (packaging/package.cmake); its own folder, so
+    # that another cpack in this build (tests/package) does not share its scratch files.
+    rm -rf "$build/systemd-vm-cpack"
+    (cd "$build" && cpack -G DEB --config CPackConfig.cmake -B "$build/systemd-vm-cpack" >/dev/null)
+    cp "$build"/systemd-vm-cpack/ambd_*.deb "$payload/"
     cp "$here/service_checks.sh" "$payload/"
     export VMDIR
     export SYSTEMD_VM_LOG=$build/systemd-vm-console.log
