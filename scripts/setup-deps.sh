@@ -17,6 +17,9 @@ packages=(
   rt-tests             # cyclictest: tests/bench/latency_vs_cyclictest.sh
   dpkg-dev file        # cpack -G DEB: dpkg-shlibdeps computes the package's dependencies
   lintian              # tests/package/check_deb.sh: the .deb against Debian policy
+  qemu-system-x86      # the ctest systemd_vm: boots Debian 12 with systemd as PID 1 (tests/systemd/vm/)
+  mmdebstrap           # ... its root fs, from the Debian mirror apt uses here
+  e2fsprogs            # ... as an ext4 image (mkfs.ext4 -d)
 )
 
 missing=()
@@ -35,5 +38,5 @@ echo "setup-deps: installing ${missing[*]}"
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+"${sudo_cmd[@]}" apt-get update -qq -o DPkg::Lock::Timeout=600
+"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends -o DPkg::Lock::Timeout=600 "${missing[@]}"
