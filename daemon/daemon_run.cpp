@@ -233,7 +233,7 @@ int run_daemon(const RunOptions& options) {
   std::unique_ptr<web::Api> api;
   std::unique_ptr<web::WebServer> server;
   if (cfg.web.enabled) {
-    const plant::Plant& plant = rig.plant();
+    const plant::Plant& plant = sim_rig.plant();
     server = make_web_server(
         cfg.web, path, records, api,
         web::ApiContext{

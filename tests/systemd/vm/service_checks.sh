@@ -100,7 +100,7 @@ config_from_shipped() {
 # period run, so the physics hold). The shipped PID at 5 kHz: phase margin 27.7 deg, peak |S|
 # 8.2 dB, ISO 14839-3 zone A (`ambd analyze` of config/scenarios/levitation_pid.json with
 # control_rate_hz 5000; 39.8 deg at 10 kHz).
-emulated_cpu_rt='"rt": {"rate_hz": 5000, "priority": 80, "cpu": -1}'
+emulated_cpu_rt='"control_rate_hz": 5000'
 emulated_cpu_supervisor='"supervisor": {"overrun_streak_limit": 1000}'
 counter() { sed -n "s/.*\"$1\": *\([0-9.]*\).*/\1/p" /var/lib/ambd/counters.json; }
 # seconds PROPERTY: a time span property ("5s", "500ms", "1min 30s") in seconds.
