@@ -75,7 +75,6 @@
 #include <vector>
 
 #include "control/controllers/adaptive_notch.hpp"
-#include "control/dsp/axes.hpp"
 #include "control/controllers/compensation_control.hpp"
 #include "control/controllers/controller.hpp"
 #include "control/controllers/harmonic_fade.hpp"
@@ -88,6 +87,7 @@
 #include "control/controllers/stiffness_compensation.hpp"
 #include "control/controllers/stiffness_identification.hpp"
 #include "control/controllers/stiffness_identification_control.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::control {
 

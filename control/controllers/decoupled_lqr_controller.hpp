@@ -9,13 +9,13 @@
 
 #include <Eigen/Core>
 
-#include "control/dsp/axes.hpp"
 #include "control/controllers/controller.hpp"
 #include "control/controllers/decoupled_lqr_form.hpp"
 #include "control/controllers/hybrid_bearing_inverse.hpp"
 #include "control/controllers/hybrid_bearing_observer.hpp"
 #include "control/controllers/pid.hpp"
 #include "control/controllers/pid_controller.hpp"
+#include "control/dsp/axes.hpp"
 #include "control/plant/hybrid_bearing.hpp"
 
 namespace ambd::control {

@@ -30,7 +30,6 @@
 #include <cstddef>
 #include <vector>
 
-#include "control/dsp/axes.hpp"
 #include "control/controllers/compensation_control.hpp"
 #include "control/controllers/controller.hpp"
 #include "control/controllers/generalized_notch.hpp"
@@ -39,6 +38,7 @@
 #include "control/controllers/pid_controller.hpp"
 #include "control/controllers/runout_calibration.hpp"
 #include "control/controllers/runout_session.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::control {
 

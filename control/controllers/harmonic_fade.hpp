@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstddef>
 
-#include "control/dsp/axes.hpp"
 #include "control/controllers/pid_controller.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::control {
 

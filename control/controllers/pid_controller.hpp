@@ -5,10 +5,10 @@
 #include <cstddef>
 #include <span>
 
-#include "control/dsp/axes.hpp"
 #include "control/controllers/controller.hpp"
 #include "control/controllers/linearisable_controller.hpp"
 #include "control/controllers/pid.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::control {
 

@@ -1,7 +1,7 @@
 #pragma once
 // The plug-in repetitive controller (RC) of paper A, eq (10), for one axis, with its memory
-// indexed by rotor angle (control/controllers/angle_memory.hpp) so that its delay is one revolution at any
-// speed and through speed changes.
+// indexed by rotor angle (control/controllers/angle_memory.hpp) so that its delay is one revolution
+// at any speed and through speed changes.
 //
 // Law, as implemented (e = measured current - current target, u added to the current
 // reference at the amplifier input, Fig. 4; positive current feedback, REPORT.md A1):

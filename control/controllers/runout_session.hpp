@@ -8,8 +8,8 @@
 #include <limits>
 #include <span>
 
-#include "control/dsp/axes.hpp"
 #include "control/controllers/runout_calibration.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::control {
 

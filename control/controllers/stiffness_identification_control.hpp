@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "control/dsp/axes.hpp"
 #include "control/controllers/stiffness_identification.hpp"
+#include "control/dsp/axes.hpp"
 
 namespace ambd::control {
 

@@ -40,9 +40,10 @@ struct DecoupledLqr {
 
 /// Designs the LQR of params (design_decoupled_lqr) and builds the controller with its gain.
 /// Throws as both do.
-[[nodiscard]] DecoupledLqrController make_decoupled_lqr_controller(
-    const DecoupledLqrParams& params, const PidGains& fallback_gains,
-    const AxisArray& fallback_bias_A, double ts_s);
+[[nodiscard]] DecoupledLqrController make_decoupled_lqr_controller(const DecoupledLqrParams& params,
+                                                                   const PidGains& fallback_gains,
+                                                                   const AxisArray& fallback_bias_A,
+                                                                   double ts_s);
 
 /// The discrete design model of one axis (kDiscrete): z = [x, x', phi_{k-1}, ...,
 /// phi_{k-1-delay}], z_{k+1} = A z_k + B phi_k. Exposed for tests.

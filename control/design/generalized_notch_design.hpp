@@ -29,8 +29,8 @@
 
 #include "control/controllers/generalized_notch.hpp"
 #include "control/design/loop_analysis.hpp"
-#include "control/plant/linear_model.hpp"
 #include "control/dsp/state_space.hpp"
+#include "control/plant/linear_model.hpp"
 
 namespace ambd::control {
 

@@ -7,8 +7,8 @@
 
 #include "control/controllers/linearisable_controller.hpp"
 #include "control/design/frequency_response.hpp"
-#include "control/plant/linear_model.hpp"
 #include "control/dsp/state_space.hpp"
+#include "control/plant/linear_model.hpp"
 
 namespace ambd::control {
 

@@ -218,7 +218,7 @@ std::string ObjectReader::child_pointer(std::string_view key) const {
 ReadTrace ObjectReader::child_trace(std::string_view key) const {
   ReadTrace t = trace_;
   t.path = t.path.empty() ? std::string(key) : t.path + "." + std::string(key);
-  t.effective_pointer += "/" + escape_pointer_token(key);
+  t.effective_pointer.append("/").append(escape_pointer_token(key));  // see ArrayReader::object
   return t;
 }
 
@@ -412,8 +412,8 @@ ObjectReader ObjectReader::object_or_file(std::string_view key, std::string_view
   note(key, "object or file path", "", std::nullopt, false);
   if (v.is_object()) return child(v, key);
   if (!v.is_string()) fail(key, "must be an object or the path of a file, got " + describe(v));
-  auto file =
-      std::make_shared<const JsonSource>(load_json_file(resolve_config_path(*source_, v.get<std::string>())));
+  auto file = std::make_shared<const JsonSource>(
+      load_json_file(resolve_config_path(*source_, v.get<std::string>())));
   if (wrapper.empty()) {
     ObjectReader section(*file, file->root, "");
     section.owned_source_ = std::move(file);
@@ -499,7 +499,9 @@ ObjectReader ArrayReader::object(std::size_t index) const {
   ObjectReader r(*source_, value_->at(index), pointer_ + "/" + std::to_string(index));
   note("object", "");
   r.trace_ = trace_;
-  r.trace_.effective_pointer += "/" + std::to_string(index);
+  // Appended piece by piece: `s += "/" + std::to_string(i)` trips g++ 12's -Wrestrict false
+  // positive at -O3 (the release build).
+  r.trace_.effective_pointer.append("/").append(std::to_string(index));
   put(index, nlohmann::ordered_json::object());
   return r;
 }

@@ -116,12 +116,12 @@ class ObjectReader {
   /// An optional section whose absence means its defaults: absent, a reader of an empty
   /// object (so the defaults are documented and written out all the same).
   [[nodiscard]] ObjectReader object_or_empty(std::string_view key);
-  /// A section written inline or as the path of a JSON file (resolve_config_path: relative to this file) holding it;
-  /// with wrapper non-empty the file is {"description", wrapper: {...}} and the section is
-  /// its wrapper member. The reader keeps the file it loaded alive.
   /// A required string naming a file, resolved against this reader's file (resolve_config_path);
   /// the effective config gets it absolute.
   [[nodiscard]] std::string file_path(std::string_view key);
+  /// A section written inline or as the path of a JSON file (resolve_config_path: relative to this
+  /// file) holding it; with wrapper non-empty the file is {"description", wrapper: {...}} and the
+  /// section is its wrapper member. The reader keeps the file it loaded alive.
   [[nodiscard]] ObjectReader object_or_file(std::string_view key, std::string_view wrapper = {});
   [[nodiscard]] ArrayReader array(std::string_view key);
   /// The raw value (for sections read elsewhere); marks the key used.

@@ -101,8 +101,7 @@ Placement read_initial(ObjectReader& plant_section, bool with_slopes) {
 // "initial", "sub_steps" and "integration" for the caller.
 PlantParamSet read_params(ObjectReader& plant_section, ObjectReader* disturbances, char model,
                           const std::vector<ParamSpec>& specs, bool with_couple) {
-  const std::string path =
-      plant_section.file_path("params");
+  const std::string path = plant_section.file_path("params");
   PlantParamSet set = load_plant_params(path, std::string(1, model), specs, true);
   if (auto overrides = plant_section.optional_object("overrides")) {
     apply_overrides(*overrides, specs, set);

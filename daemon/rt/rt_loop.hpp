@@ -15,10 +15,10 @@
 
 #include "control/controllers/compensation_control.hpp"
 #include "control/controllers/controller.hpp"
+#include "daemon/rig/rig.hpp"
 #include "daemon/rt/event_queue.hpp"
 #include "daemon/rt/latency_histogram.hpp"
 #include "daemon/rt/param_mailbox.hpp"
-#include "daemon/rig/rig.hpp"
 #include "daemon/rt/rt_setup.hpp"
 #include "daemon/rt/spsc_ring.hpp"
 #include "supervisor/supervisor.hpp"

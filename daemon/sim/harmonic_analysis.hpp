@@ -12,9 +12,9 @@
 
 namespace ambd::daemon {
 
-/// One rotor mode of a two-plane rotor (control/design/modal_reduction.hpp): its channel at each speed
-/// (the gyroscopic coupling makes it depend on the speed) and the compound controller's design as
-/// the mode sees it (its notch phase, G_cm's bearing mix).
+/// One rotor mode of a two-plane rotor (control/design/modal_reduction.hpp): its channel at each
+/// speed (the gyroscopic coupling makes it depend on the speed) and the compound controller's
+/// design as the mode sees it (its notch phase, G_cm's bearing mix).
 struct HarmonicMode {
   std::string name;        ///< "translational", "conical"
   std::string key_prefix;  ///< of its keys in the schedule file: "" or "conical_"

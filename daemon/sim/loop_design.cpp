@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <numbers>
 
-#include "control/dsp/iso14839.hpp"
 #include "control/design/loop_analysis.hpp"
+#include "control/dsp/iso14839.hpp"
 #include "control/dsp/state_space.hpp"
 #include "daemon/config/json_reader.hpp"
 #include "daemon/config/plant_factory.hpp"

@@ -107,8 +107,8 @@ Scenario load_scenario(const std::string& path) {
       root.fail("supervisor", e.what());
     }
     setup.loop.rate_hz = s.control_rate_hz;
-    config::read_limiter_and_sanity(
-        root, daemon::plant_param(plant_section, "current_limit"), clearance_m, setup.loop);
+    config::read_limiter_and_sanity(root, daemon::plant_param(plant_section, "current_limit"),
+                                    clearance_m, setup.loop);
     setup.motor_accel_hz_per_s = setup.config.speed.max_accel_hz_per_s;
     ObjectReader rig = root.object_or_empty("sim_rig");
     setup.motor_accel_hz_per_s =

@@ -9,11 +9,11 @@
 
 #include "control/controllers/compensation_control.hpp"
 #include "control/controllers/controller.hpp"
-#include "control/plant/plant.hpp"
 #include "control/controllers/stiffness_identification_control.hpp"
+#include "control/plant/plant.hpp"
+#include "daemon/config/json_reader.hpp"
 #include "daemon/config/timed_command.hpp"
 #include "daemon/rig/fault_spec.hpp"
-#include "daemon/config/json_reader.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "supervisor/config.hpp"
 

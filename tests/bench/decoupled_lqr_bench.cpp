@@ -36,7 +36,8 @@ std::vector<Measurement> recorded_run(const DecoupledLqrParams& p) {
   mp.noise = {0.05e-6, 2e-3};
   plant::ModelBPlant plant(mp, 1);
   (void)plant.place_rotor_in_equilibrium(0.0, 0.0);
-  DecoupledLqrController c = make_decoupled_lqr_controller(p, paper_b_pid(), {0.0, 0.17, 0.0, 0.0}, kTs);
+  DecoupledLqrController c =
+      make_decoupled_lqr_controller(p, paper_b_pid(), {0.0, 0.17, 0.0, 0.0}, kTs);
   std::vector<Measurement> samples;
   AxisArray command{};
   AxisArray applied{};
@@ -54,7 +55,8 @@ std::vector<Measurement> recorded_run(const DecoupledLqrParams& p) {
 void run(benchmark::State& state, LqrForm form, double disturbance_bandwidth_rad_s) {
   const DecoupledLqrParams p = params(form, disturbance_bandwidth_rad_s);
   const std::vector<Measurement> samples = recorded_run(p);
-  DecoupledLqrController c = make_decoupled_lqr_controller(p, paper_b_pid(), {0.0, 0.17, 0.0, 0.0}, kTs);
+  DecoupledLqrController c =
+      make_decoupled_lqr_controller(p, paper_b_pid(), {0.0, 0.17, 0.0, 0.0}, kTs);
   AxisArray out{};
   std::size_t k = 0;
   for (auto _ : state) {

@@ -291,13 +291,16 @@ TEST(DecoupledLqrController, LimitsTheOutputAndReportsSaturation) {
 TEST(DecoupledLqrController, RejectsUnusableParameters) {
   DecoupledLqrParams p;
   p.output_limit_A = 0.0;
-  EXPECT_THROW((void)make_decoupled_lqr_controller(p, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
+  EXPECT_THROW((void)make_decoupled_lqr_controller(p, paper_b_pid(), kGravityBias, kTs),
+               std::invalid_argument);
   DecoupledLqrParams q;
   q.delay_samples = 9;
-  EXPECT_THROW((void)make_decoupled_lqr_controller(q, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
+  EXPECT_THROW((void)make_decoupled_lqr_controller(q, paper_b_pid(), kGravityBias, kTs),
+               std::invalid_argument);
   DecoupledLqrParams r;
   r.observer_bandwidth_rad_s = -1.0;
-  EXPECT_THROW((void)make_decoupled_lqr_controller(r, paper_b_pid(), kGravityBias, kTs), std::invalid_argument);
+  EXPECT_THROW((void)make_decoupled_lqr_controller(r, paper_b_pid(), kGravityBias, kTs),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -10,8 +10,8 @@
 
 #include "control/controllers/hybrid_bearing_inverse.hpp"
 #include "control/controllers/hybrid_bearing_observer.hpp"
-#include "control/plant/model_b.hpp"
 #include "control/dsp/state_space.hpp"
+#include "control/plant/model_b.hpp"
 
 namespace ambd::control {
 namespace {

@@ -30,7 +30,8 @@ TEST(RealtimeAllocation, DecoupledLqrStepDoesNotAllocate) {
     DecoupledLqrParams p;
     p.form = form;
     p.disturbance_bandwidth_rad_s = 300.0;
-    DecoupledLqrController dec = make_decoupled_lqr_controller(p, paper_b_pid(), {0.0, 0.17, 0.0, 0.0}, kTs);
+    DecoupledLqrController dec =
+        make_decoupled_lqr_controller(p, paper_b_pid(), {0.0, 0.17, 0.0, 0.0}, kTs);
     Controller& controller = dec;
     plant::ModelBParams mp;
     mp.noise = {0.05e-6, 2e-3};

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "control/controllers/repetitive_controller.hpp"
 #include "control/design/harmonic_loop_model.hpp"
 #include "control/dsp/polynomial.hpp"
-#include "control/controllers/repetitive_controller.hpp"
 #include "control/dsp/second_order_sections.hpp"
 #include "control/dsp/transfer_function.hpp"
 

@@ -11,10 +11,10 @@
 #include <Eigen/Core>
 
 #include "allocation_counter.hpp"
-#include "control/dsp/biquad.hpp"
-#include "control/dsp/first_order.hpp"
 #include "control/controllers/pid.hpp"
 #include "control/controllers/pid_controller.hpp"
+#include "control/dsp/biquad.hpp"
+#include "control/dsp/first_order.hpp"
 #include "control/dsp/second_order_sections.hpp"
 #include "control/dsp/transfer_function.hpp"
 

@@ -1,5 +1,5 @@
-// On-line identification of k_x and k_i (control/controllers/stiffness_identification.hpp), against the
-// analytic bearing axis m x'' = k_x x + k_i i: the least-squares solve recovers the stiffness
+// On-line identification of k_x and k_i (control/controllers/stiffness_identification.hpp), against
+// the analytic bearing axis m x'' = k_x x + k_i i: the least-squares solve recovers the stiffness
 // from exact phasors; the identifier's exact-bin Hann DFT recovers it from sampled tones with a
 // large synchronous tone and an offset beside them; and the compound controller, in closed loop
 // with model A under its PID at 200 Hz, identifies a plant 20 % off its design (all four sign

@@ -205,16 +205,17 @@ TEST(SupervisedScenario, OldKeysAreRefusedNamingTheNewOnes) {
     }
     return std::string();
   };
-  EXPECT_NE(daemon_error("old_rate", "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a + "\"}, \"rt\": {\"rate_hz\": 5000}")
+  EXPECT_NE(daemon_error("old_rate", "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a +
+                                         "\"}, \"rt\": {\"rate_hz\": 5000}")
                 .find("`rt.rate_hz` is now `control_rate_hz`"),
             std::string::npos);
-  EXPECT_NE(daemon_error("old_param",
-                         "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a + "\", \"overrides\": {\"eccentricity\": 1e-6}}")
+  EXPECT_NE(daemon_error("old_param", "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a +
+                                          "\", \"overrides\": {\"eccentricity\": 1e-6}}")
                 .find("`plant.overrides.eccentricity` is now `eccentricity_m`"),
             std::string::npos);
-  EXPECT_EQ(daemon_error("new_names",
-                         "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a + "\", \"overrides\": "
-                         "{\"eccentricity_m\": 1e-6}}, \"control_rate_hz\": 5000"),
+  EXPECT_EQ(daemon_error("new_names", "\"plant\": {\"model\": \"A\", \"params\": \"" + paper_a +
+                                          "\", \"overrides\": "
+                                          "{\"eccentricity_m\": 1e-6}}, \"control_rate_hz\": 5000"),
             "");
   // The new names load, and say what they set.
   const sim::Scenario s = sim::load_scenario(write_scenario(
