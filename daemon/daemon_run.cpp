@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,6 +26,7 @@
 #include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "daemon/systemd_notify.hpp"
+#include "daemon/watchdog_thread.hpp"
 #include "supervisor/supervisor.hpp"
 #include "web/api.hpp"
 #include "web/bearer_token.hpp"
@@ -93,7 +95,8 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
       // Overruns can come in bursts on a loaded machine: log the first few, count the rest.
       if (e.notice == LoopNotice::kOverrun && ++overruns_logged > 10) return;
       log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + std::string(to_string(e.notice)) +
-                        (e.notice == LoopNotice::kOverrun ? " by " + us(e.value) : ""));
+                        (e.notice == LoopNotice::kOverrun ? " by " + us(e.value) : "") +
+                        (e.count > 1 ? " (" + std::to_string(e.count) + " periods)" : ""));
       return;
   }
 }
@@ -253,10 +256,15 @@ int run_daemon(const RunOptions& options) {
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread, the RT
   // one included, inherits the blocked mask, so no handler ever runs on the RT thread.
+  // SIGHUP (the terminal or ssh session that started a foreground daemon went away) lands
+  // like SIGTERM: its default would kill the process with the coils as they were. SIGPIPE
+  // (a closed log pipe or socket) is ignored: the write fails with EPIPE instead.
+  std::signal(SIGPIPE, SIG_IGN);
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGHUP);
   if (const int err = pthread_sigmask(SIG_BLOCK, &signals, nullptr); err != 0) {
     log(kErr, std::string("pthread_sigmask: ") + std::strerror(err));
     return 1;
@@ -275,6 +283,8 @@ int run_daemon(const RunOptions& options) {
   if (server) server->start();  // after the signal mask: it inherits it
   SystemdNotifier notifier;
   ServiceNotifications service(notifier);
+  WatchdogThread watchdog(loop.heartbeat());  // after the signal mask: it inherits it
+  bool watchdog_failure_logged = false;
   if (notifier.enabled()) {
     log(kInfo, notifier.watchdog_timeout_s()
                    ? "systemd: notify socket, watchdog " +
@@ -338,12 +348,16 @@ int run_daemon(const RunOptions& options) {
     drain_channels();
     records.after_batch(status);
     board.publish(status, records.counters());
-    service.update(seconds_since(started), status);
+    service.update(status);
+    if (watchdog.failures() > 0 && !watchdog_failure_logged) {
+      watchdog_failure_logged = true;
+      log(kWarning, "systemd: a watchdog ping failed (sd_notify); further failures not logged");
+    }
     inbox.expire(Clock::now());
     inbox.drain_into(*commands);
 
-    if (sig == SIGTERM || sig == SIGINT) {
-      const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
+    if (sig == SIGTERM || sig == SIGINT || sig == SIGHUP) {
+      const char* name = sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "SIGHUP";
       if (shutting_down) {
         log(kWarning, std::string("second ") + name + ": coils off now");
         exit_code = 1;
@@ -387,7 +401,8 @@ int run_daemon(const RunOptions& options) {
   inbox.close();  // its answers go to the server's queue, still there
   if (server) server->stop();
   stop.store(true, std::memory_order_release);
-  rt.join();  // the loop opens the coils on its way out
+  rt.join();        // the loop opens the coils on its way out
+  watchdog.stop();  // pinged through the landing, while the loop ran it
   drain_channels();
   board.publish(status, records.counters());
   records.finish(status, exit_code);

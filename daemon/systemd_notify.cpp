@@ -55,10 +55,6 @@ std::string service_status_text(const LoopStatus& s) {
   return text;
 }
 
-ServiceNotifications::ServiceNotifications(SystemdNotifier& notifier) : notifier_(notifier) {
-  if (const auto timeout_s = notifier.watchdog_timeout_s()) pinger_.emplace(*timeout_s / 2.0);
-}
-
 void ServiceNotifications::send(const std::string& assignments) {
   if (notifier_.send(assignments) || failure_logged_) return;
   // One line is enough: the manager's side is gone or stuck, and repeating it floods the log.
@@ -67,7 +63,7 @@ void ServiceNotifications::send(const std::string& assignments) {
                notifier_.error().c_str());
 }
 
-void ServiceNotifications::update(double now_s, const LoopStatus& status) {
+void ServiceNotifications::update(const LoopStatus& status) {
   if (!ready_) {
     if (stopping_ || !status.running || status.periods == 0) return;
     ready_ = true;
@@ -76,10 +72,6 @@ void ServiceNotifications::update(double now_s, const LoopStatus& status) {
   } else if (std::string text = service_status_text(status); text != last_status_) {
     last_status_ = std::move(text);
     send("STATUS=" + last_status_);
-  }
-  if (pinger_ && status.running && pinger_->due(now_s, status.periods)) {
-    ++pings_;
-    send("WATCHDOG=1");
   }
 }
 

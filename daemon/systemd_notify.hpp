@@ -1,9 +1,10 @@
 #pragma once
 // What `ambd run` tells systemd (Type=notify, WatchdogSec=; sd_notify(3)): READY=1 once the RT
-// loop runs its periods, STATUS= with the supervisor state, WATCHDOG=1 only while the RT loop's
-// heartbeat advances, STOPPING=1 on shutdown. Everything here runs on the main (non-RT) thread,
-// from the loop's status snapshot: sd_notify opens a socket and can block on a full queue,
-// neither of which the RT thread may do. Not real-time safe.
+// loop runs its periods, STATUS= with the supervisor state, STOPPING=1 on shutdown, from the
+// main thread and the loop's status snapshot; WATCHDOG=1 only while the RT loop's heartbeat
+// advances, from a thread of its own (watchdog_thread.hpp) with WatchdogPinger's rule. sd_notify
+// opens a socket and can block on a full queue, neither of which the RT thread may do. Not
+// real-time safe.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -60,34 +61,31 @@ class WatchdogPinger {
 /// when there is one and "SCHED_OTHER (no real time)" when real time was refused.
 [[nodiscard]] std::string service_status_text(const LoopStatus& status);
 
-/// The daemon's notifications, fed with the newest status snapshot at each main-loop poll.
+/// The daemon's notifications but the watchdog's, fed with the newest status snapshot at each
+/// main-loop poll.
 class ServiceNotifications {
  public:
-  /// Borrows notifier. The watchdog pinger runs when the notifier has a watchdog timeout.
-  explicit ServiceNotifications(SystemdNotifier& notifier);
+  /// Borrows notifier.
+  explicit ServiceNotifications(SystemdNotifier& notifier) : notifier_(notifier) {}
 
   /// READY=1 (with the first STATUS=) the first time status shows the loop in its periods;
-  /// after that STATUS= whenever its text changes, and WATCHDOG=1 when the pinger says so, with
-  /// status.periods as the heartbeat. After stopping() too (the landing shows in STATUS=, and
-  /// the pings go on while the loop runs it), but READY=1 never comes after STOPPING=1.
-  void update(double now_s, const LoopStatus& status);
+  /// after that STATUS= whenever its text changes. After stopping() too (the landing shows in
+  /// STATUS=), but READY=1 never comes after STOPPING=1.
+  void update(const LoopStatus& status);
 
   /// STOPPING=1 with STATUS= why. Once.
   void stopping(const std::string& why);
 
   [[nodiscard]] bool ready_sent() const noexcept { return ready_; }
-  [[nodiscard]] std::uint64_t watchdog_pings() const noexcept { return pings_; }
 
  private:
   void send(const std::string& assignments);
 
   SystemdNotifier& notifier_;
-  std::optional<WatchdogPinger> pinger_;
   bool ready_ = false;
   bool stopping_ = false;
   bool failure_logged_ = false;
   std::string last_status_;
-  std::uint64_t pings_ = 0;
 };
 
 }  // namespace ambd::daemon

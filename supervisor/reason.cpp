@@ -16,6 +16,8 @@ std::string_view to_string(Reason reason) noexcept {
       return "saturation";
     case Reason::kOverrunStreak:
       return "overrun_streak";
+    case Reason::kRigDeactivated:
+      return "rig_deactivated";
     case Reason::kLevitationTimeout:
       return "levitation_timeout";
     case Reason::kSpeedLost:
@@ -77,6 +79,7 @@ std::string_view to_string(Reason reason) noexcept {
 int severity(Reason reason) noexcept {
   switch (reason) {
     case Reason::kSensorFault:
+    case Reason::kRigDeactivated:
       return 4;  // no control possible: coils off
     case Reason::kAxisSensorFault:
       return 3;  // the healthy axes land, the failed ones' coils off
@@ -135,6 +138,7 @@ bool is_command(Reason reason) noexcept {
     case Reason::kZoneD:
     case Reason::kSaturation:
     case Reason::kOverrunStreak:
+    case Reason::kRigDeactivated:
     case Reason::kLevitationTimeout:
     case Reason::kSpeedLost:
     case Reason::kSpeedOutOfSchedule:

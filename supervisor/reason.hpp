@@ -17,6 +17,7 @@ enum class Reason : std::uint8_t {
   kZoneD,               ///< ISO 14839-2 zone D (also its alarm, before the dwell)
   kSaturation,          ///< current saturated (also its alarm, before the dwell)
   kOverrunStreak,       ///< the loop overran overrun_streak_limit periods in a row
+  kRigDeactivated,      ///< the rig has shut itself off and will not come back (RigStatus)
   kLevitationTimeout,   ///< not centred within ramp_s + timeout_s of the levitate command
   kSpeedLost,           ///< speed signal invalid for speed_loss_dwell_s while compensating
   kSpeedOutOfSchedule,  ///< measured speed outside the theta schedule (also a refusal)

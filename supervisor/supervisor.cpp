@@ -177,6 +177,8 @@ bool Supervisor::occurring(Reason event, double now, const SupervisorInputs& in,
       return saturation_.held_for(config_.saturation_dwell_s, now);
     case Reason::kOverrunStreak:
       return in.overrun_streak >= config_.overrun_streak_limit;
+    case Reason::kRigDeactivated:
+      return in.rig_deactivated;
     case Reason::kLevitationTimeout:
       return reached(now, levitation_ramp_.end_s() + config_.levitation.timeout_s) &&
              !centred_.held_for(config_.levitation.settle_s, now);
@@ -282,6 +284,7 @@ double Supervisor::value_of(Reason event, double now, const SupervisorInputs& in
     case Reason::kSetSpeedCommand:
       return command != nullptr ? finite_or_zero(command->speed_hz) : 0.0;
     case Reason::kNone:
+    case Reason::kRigDeactivated:
     case Reason::kSpeedLost:
     case Reason::kLevitationComplete:
     case Reason::kLandingComplete:

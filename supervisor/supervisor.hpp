@@ -70,7 +70,10 @@ struct SupervisorInputs {
   /// or a stability check failed. Looked at only while compensating.
   bool harmonic_diverged = false;
   std::array<bool, control::kMaxAxes> current_saturated{};  ///< the limiter clipped this axis
-  std::uint32_t overrun_streak = 0;        ///< periods in a row the loop overran (0: on time)
+  std::uint32_t overrun_streak = 0;  ///< periods in a row the loop overran (0: on time)
+  /// The rig has shut itself off and will not come back (RigStatus::kDeactivate): no control
+  /// is possible, whatever the state.
+  bool rig_deactivated = false;
   std::optional<OperatorCommand> command;  ///< at most one per period
 };
 

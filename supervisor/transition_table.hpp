@@ -60,10 +60,12 @@ inline constexpr auto kTransitions = [] {
   using enum Reason;
   using enum Guard;
   using enum Action;
-  return std::array<Transition, 44>{{
+  return std::array<Transition, 51>{{
       // from        event                        guard                 to             action
+      {kIdle,         kRigDeactivated,             kAlways,              kFaulted,      kTripCoilsOff},
       {kIdle,         kLevitateCommand,            kSensorsPlausible,    kLevitating,   kStartLevitation},
 
+      {kLevitating,   kRigDeactivated,             kAlways,              kFaulted,      kTripCoilsOff},
       {kLevitating,   kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
       {kLevitating,   kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kLevitating,   kSaturation,                 kAlways,              kLanding,      kTripLanding},
@@ -72,6 +74,7 @@ inline constexpr auto kTransitions = [] {
       {kLevitating,   kLevitationComplete,         kAlways,              kLevitated,    kFinishLevitation},
       {kLevitating,   kLandCommand,                kAlways,              kLanding,      kStartLanding},
 
+      {kLevitated,    kRigDeactivated,             kAlways,              kFaulted,      kTripCoilsOff},
       {kLevitated,    kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
       {kLevitated,    kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kLevitated,    kZoneD,                      kAlways,              kLanding,      kTripLanding},
@@ -81,6 +84,7 @@ inline constexpr auto kTransitions = [] {
       {kLevitated,    kEnableCompensationCommand,  kCompensationAllowed, kCompensating, kEnableCompensation},
       {kLevitated,    kSetSpeedCommand,            kSpeedInLimits,       kLevitated,    kSetSpeed},
 
+      {kCompensating, kRigDeactivated,             kAlways,              kFaulted,      kTripCoilsOff},
       {kCompensating, kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
       {kCompensating, kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kCompensating, kZoneD,                      kAlways,              kLanding,      kTripLanding},
@@ -93,6 +97,7 @@ inline constexpr auto kTransitions = [] {
       {kCompensating, kDisableCompensationCommand, kAlways,              kLevitated,    kCompensationOff},
       {kCompensating, kSetSpeedCommand,            kSpeedInLimits,       kCompensating, kSetSpeed},
 
+      {kFallback,     kRigDeactivated,             kAlways,              kFaulted,      kTripCoilsOff},
       {kFallback,     kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
       {kFallback,     kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kFallback,     kZoneD,                      kAlways,              kLanding,      kTripLanding},
@@ -104,11 +109,13 @@ inline constexpr auto kTransitions = [] {
       {kFallback,     kDisableCompensationCommand, kAlways,              kLevitated,    kCompensationOff},
       {kFallback,     kSetSpeedCommand,            kSpeedInLimits,       kFallback,     kSetSpeed},
 
+      {kLanding,      kRigDeactivated,             kAlways,              kFaulted,      kTripCoilsOff},
       {kLanding,      kSensorFault,                kAlways,              kFaulted,      kTripCoilsOff},
       {kLanding,      kAxisSensorFault,            kAlways,              kDegradedLanding, kTripAxesOff},
       {kLanding,      kLandingComplete,            kLandingAfterTrip,    kFaulted,      kCoilsOff},
       {kLanding,      kLandingComplete,            kLandingByOperator,   kIdle,         kCoilsOff},
 
+      {kDegradedLanding, kRigDeactivated,          kAlways,              kFaulted,      kTripCoilsOff},
       {kDegradedLanding, kSensorFault,             kAlways,              kFaulted,      kTripCoilsOff},
       {kDegradedLanding, kLandingComplete,         kAlways,              kFaulted,      kCoilsOff},
 

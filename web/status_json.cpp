@@ -66,6 +66,10 @@ nlohmann::ordered_json status_json(const StatusSnapshot& s,
       {"commands_taken", l.commands_taken},
       {"telemetry_dropped", l.telemetry_dropped},
       {"events_dropped", l.events_dropped},
+      {"supervisor_events_dropped", l.supervisor_events_dropped},
+      {"notices_coalesced", l.notices_coalesced},
+      {"clock_errors", l.clock_errors},
+      {"rig_deactivated", l.rig_deactivated},
   };
   j["counters"] = daemon::to_json(s.counters);
   j["runout"] = {{"calibrating", l.runout_calibrating}, {"table_valid", l.runout_valid}};

@@ -65,6 +65,8 @@ std::string_view to_string(LoopNotice notice) noexcept {
       return "rig_write_failed";
     case LoopNotice::kOverrun:
       return "overrun";
+    case LoopNotice::kClockFailed:
+      return "clock_failed";
   }
   return "invalid";
 }

@@ -129,7 +129,7 @@ void Records::write_supervisor_event(const LoopEvent& le) {
 }
 
 void Records::write_batch() {
-  std::array<NoticeSummary, 5> notices{};
+  std::array<NoticeSummary, kLoopNoticeKinds> notices{};
   for (const LoopEvent& e : batch_) {
     switch (e.kind) {
       case LoopEvent::Kind::kSupervisor:
@@ -157,7 +157,8 @@ void Records::write_batch() {
       case LoopEvent::Kind::kNotice: {
         // Overruns come in bursts on a loaded machine: one line per kind and batch.
         NoticeSummary& n = notices[static_cast<std::size_t>(e.notice) % notices.size()];
-        if (n.count++ == 0) n.first_t_s = e.t_s;
+        if (n.count == 0) n.first_t_s = e.t_s;
+        n.count += e.count;  // a coalesced notice stands for several periods
         if (e.value > n.max_value) n.max_value = e.value;
         break;
       }

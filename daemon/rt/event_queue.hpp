@@ -18,7 +18,10 @@ enum class LoopNotice : std::uint8_t {
   kRigReadFailed,     ///< the rig returned an error on read
   kRigWriteFailed,    ///< the rig returned an error on write
   kOverrun,           ///< a period's work ended after the next period's deadline
+  kClockFailed,       ///< clock_nanosleep failed (not EINTR): the period ran without its wait
 };
+inline constexpr std::size_t kLoopNoticeKinds = 6;
+static_assert(static_cast<std::size_t>(LoopNotice::kClockFailed) + 1 == kLoopNoticeKinds);
 
 /// One record of the event queue. Trivially copyable, fixed size.
 struct LoopEvent {
@@ -40,12 +43,20 @@ struct LoopEvent {
   supervisor::Event event{};         ///< kSupervisor
   supervisor::CommandReply reply{};  ///< kReply
   LoopNotice notice = LoopNotice::kNone;
-  double t_s = 0.0;       ///< loop clock of the period it happened in
-  double value = 0.0;     ///< kNotice: a figure that explains it (axis, overrun [s]); kRunout*
+  double t_s = 0.0;  ///< loop clock of the period it happened in
+  /// kNotice: the largest figure that explains it (overrun [s], rig status, errno) over the
+  /// periods it stands for; kRunout*: the calibration's figure.
+  double value = 0.0;
+  /// kNotice: the periods it stands for. Notices are coalesced on the RT side, at most one
+  /// per kind per second, so a rig failing every period cannot fill the queue.
+  std::uint32_t count = 1;
   double speed_hz = 0.0;  ///< kRunout*: the measured speed
 };
 
 inline constexpr std::size_t kEventQueueCapacity = 1024;
+/// Notices never take the last this-many slots of the event queue: they are kept for the
+/// supervisor's transitions, trips and the command replies, which are never coalesced.
+inline constexpr std::size_t kEventSlotsKeptFromNotices = 256;
 inline constexpr std::size_t kCommandQueueCapacity = 64;
 
 using EventQueue = SpscRing<LoopEvent, kEventQueueCapacity>;

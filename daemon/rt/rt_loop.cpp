@@ -21,6 +21,7 @@ using supervisor::ControllerMode;
 constexpr long kNsPerS = 1'000'000'000L;
 // The status snapshot is rebuilt every this many seconds of loop time.
 constexpr double kStatusEvery_s = 0.01;
+constexpr double kNoticeEvery_s = 1.0;  // per kind
 
 void add_ns(timespec& t, long ns) noexcept {
   t.tv_nsec += ns;
@@ -80,7 +81,8 @@ bool RtLoop::sample_is_bad(const RigSample& s) noexcept {
   for (std::size_t a = 0; a < axes_; ++a) {
     const double x = s.measurement.displacement_m[a];
     const bool same = have_seq_ && x == last_displacement_m_[a];
-    repeats_[a] = same ? repeats_[a] + 1 : 0;
+    // Saturating: a wrapped count would call a frozen probe live again after 2^32 periods.
+    repeats_[a] = same ? std::max(repeats_[a], repeats_[a] + 1) : 0;
     const bool stuck =
         config_.sanity.stuck_samples > 0 && repeats_[a] >= config_.sanity.stuck_samples;
     axis_bad_[a] = stuck || !std::isfinite(x) || std::abs(x) > config_.sanity.max_displacement_m ||
@@ -151,12 +153,23 @@ void RtLoop::limit(std::array<bool, control::kMaxAxes>& saturated) noexcept {
 }
 
 void RtLoop::notice(LoopNotice what, double now_s, double value) noexcept {
+  PendingNotice& n = notices_[static_cast<std::size_t>(what) % notices_.size()];
+  if (n.periods < UINT32_MAX) ++n.periods;
+  n.max_value = n.periods == 1 ? value : std::max(n.max_value, value);
+  const bool room =
+      channels_.events.size() + kEventSlotsKeptFromNotices < channels_.events.capacity();
+  if (now_s - n.last_queued_s < kNoticeEvery_s || !room) {
+    ++status_.notices_coalesced;
+    return;
+  }
   LoopEvent e;
   e.kind = LoopEvent::Kind::kNotice;
   e.notice = what;
   e.t_s = now_s;
-  e.value = value;
-  (void)channels_.events.try_push(e);
+  e.value = n.max_value;
+  e.count = n.periods;
+  if (!channels_.events.try_push(e)) return;
+  n = {.last_queued_s = now_s, .periods = 0, .max_value = 0.0};
 }
 
 void RtLoop::reply(const supervisor::OperatorCommand& command, supervisor::Reason why,
@@ -227,6 +240,7 @@ void RtLoop::abort_runout_calibration_off_levitated(double now_s) noexcept {
 }
 
 void RtLoop::push_events(double now_s) noexcept {
+  status_.supervisor_events_dropped += decision_.events.dropped();
   for (const supervisor::Event& ev : decision_.events) {
     LoopEvent e;
     e.kind = LoopEvent::Kind::kSupervisor;
@@ -249,6 +263,7 @@ void RtLoop::period(double now_s) noexcept {
   const bool stale = sample_is_bad(sample_) || read_status != RigStatus::kOk;
   bool bad = stale;
   for (std::size_t a = 0; a < axes_; ++a) bad = bad || axis_bad_[a];
+  rig_deactivated_ = rig_deactivated_ || read_status == RigStatus::kDeactivate;
   if (read_status != RigStatus::kOk) {
     ++status_.rig_errors;
     notice(LoopNotice::kRigReadFailed, now_s, static_cast<double>(read_status));
@@ -267,6 +282,7 @@ void RtLoop::period(double now_s) noexcept {
   in.harmonic_diverged = compensation_ != nullptr && compensation_->compensation_status().diverged;
   in.current_saturated = saturated_;
   in.overrun_streak = overrun_streak_;
+  in.rig_deactivated = rig_deactivated_;
   finish_due_runout_calibration(now_s);
   supervisor::OperatorCommand command;
   if (channels_.commands.try_pop(command)) {
@@ -314,6 +330,7 @@ void RtLoop::period(double now_s) noexcept {
 
   // 4. Out to the rig, then to the observers.
   const RigStatus write_status = rig_.write(command_);
+  rig_deactivated_ = rig_deactivated_ || write_status == RigStatus::kDeactivate;
   if (write_status != RigStatus::kOk) {
     ++status_.rig_errors;
     notice(LoopNotice::kRigWriteFailed, now_s, static_cast<double>(write_status));
@@ -329,6 +346,7 @@ void RtLoop::period(double now_s) noexcept {
   (void)channels_.telemetry.try_push(rec);
 
   ++periods_;
+  heartbeat_.store(periods_, std::memory_order_relaxed);
   status_.t_s = now_s;
   const auto every =
       static_cast<std::uint64_t>(std::max(1.0, std::round(kStatusEvery_s / period_s_)));
@@ -357,6 +375,7 @@ void RtLoop::publish_status() noexcept {
   s.runout_valid = compensation_ != nullptr && compensation_->runout_table().valid();
   s.telemetry_dropped = channels_.telemetry.dropped();
   s.events_dropped = channels_.events.dropped();
+  s.rig_deactivated = rig_deactivated_;
   channels_.status.write(s);
 }
 
@@ -412,6 +431,10 @@ void RtLoop::run(const std::atomic<bool>& stop) {
       err = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
     } while (err == EINTR);
     const timespec woke = monotonic_now();
+    // The wait failed (EINVAL, EFAULT: nothing a running loop recovers from by itself): the
+    // period runs unpaced, so it counts as an overrun, and a run of them is the supervisor's
+    // overrun streak, a landing.
+    const bool clock_failed = err != 0;
     const double latency_s = seconds_of(woke) - seconds_of(deadline);
     latency_.add(latency_s);
 
@@ -420,7 +443,12 @@ void RtLoop::run(const std::atomic<bool>& stop) {
     const timespec done = monotonic_now();
     compute_.add(seconds_of(done) - seconds_of(woke));
     const PeriodLateness lateness = lateness_of(seconds_of(done) - seconds_of(deadline), period_s_);
-    record_timing(lateness.late_s, seconds_of(done) - seconds_of(start));
+    const double now_s = seconds_of(done) - seconds_of(start);
+    if (clock_failed) {
+      ++status_.clock_errors;
+      notice(LoopNotice::kClockFailed, now_s, static_cast<double>(err));
+    }
+    record_timing(clock_failed ? std::max(lateness.late_s, period_s_) : lateness.late_s, now_s);
     for (long m = 0; m < lateness.skipped; ++m) add_ns(deadline, period_ns);
   }
   open_coils();

@@ -107,6 +107,15 @@ struct LoopStatus {
   bool runout_valid = false;        ///< the controller has a table (calibrated or loaded)
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t events_dropped = 0;
+  /// Events the supervisor could not put in its own per-period list (more than it holds).
+  std::uint64_t supervisor_events_dropped = 0;
+  /// Notices not queued: coalesced into a later one of their kind, or held back to keep room
+  /// for transitions (event_queue.hpp).
+  std::uint64_t notices_coalesced = 0;
+  /// clock_nanosleep failures other than EINTR (each such period also counts as an overrun).
+  std::uint64_t clock_errors = 0;
+  /// The rig said it has shut itself off (RigStatus::kDeactivate); latched.
+  bool rig_deactivated = false;
 };
 using StatusBox = ParamMailbox<LoopStatus>;
 /// A finished calibration's table, RT -> non-RT (announced by LoopEvent::kRunoutCalibrated),
@@ -149,6 +158,9 @@ class RtLoop {
   [[nodiscard]] const RigCommand& last_command() const noexcept { return command_; }
   [[nodiscard]] const RigSample& last_sample() const noexcept { return sample_; }
   [[nodiscard]] double period_s() const noexcept { return period_s_; }
+  /// Periods run so far, for any thread (the watchdog's liveness signal): one relaxed store
+  /// per period.
+  [[nodiscard]] const std::atomic<std::uint64_t>& heartbeat() const noexcept { return heartbeat_; }
   /// The counters of status (overruns, bad samples, non-finite commands...) as of now.
   [[nodiscard]] const LoopStatus& counters() const noexcept { return status_; }
 
@@ -192,12 +204,20 @@ class RtLoop {
   RigCommand command_{};
   std::array<bool, control::kMaxAxes> saturated_{};
   std::uint32_t overrun_streak_ = 0;
+  bool rig_deactivated_ = false;  // latched: the rig said it will not come back
+  struct PendingNotice {
+    double last_queued_s = -1e300;
+    std::uint32_t periods = 0;  // since the last one queued
+    double max_value = 0.0;
+  };
+  std::array<PendingNotice, kLoopNoticeKinds> notices_{};
   double runout_end_s_ = -1.0;  // a calibration's end on the loop clock; < 0: none running
 
   LatencyHistogram latency_{};
   LatencyHistogram compute_{};
   LoopStatus status_{};
   std::uint64_t periods_ = 0;
+  std::atomic<std::uint64_t> heartbeat_{0};
 };
 
 }  // namespace ambd::daemon

@@ -58,6 +58,7 @@ Event event_of(const daemon::LoopEvent& e) {
     case daemon::LoopEvent::Kind::kNotice:
       out.type = std::string(daemon::to_string(e.notice));
       if (e.notice == daemon::LoopNotice::kOverrun) out.detail["late_s"] = e.value;
+      out.detail["periods"] = e.count;
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrated:
     case daemon::LoopEvent::Kind::kRunoutCalibrationUnsettled:

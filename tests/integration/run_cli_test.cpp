@@ -78,6 +78,11 @@ class Daemon {
     return false;
   }
   void signal(int sig) { kill(pid_, sig); }
+  // Closes our end of the daemon's stderr/stdout pipe: its next log line meets EPIPE.
+  void close_output() {
+    if (out_ != nullptr) fclose(out_);
+    out_ = nullptr;
+  }
   int wait_exit() {
     char buf[4096];
     while (out_ != nullptr && std::fgets(buf, sizeof buf, out_) != nullptr) output += buf;
@@ -125,6 +130,26 @@ TEST(RunCli, DurationLimitLandsAndExitsZero) {
   EXPECT_NE(d.output.find("state levitated"), std::string::npos) << d.output;
   EXPECT_NE(d.output.find("duration reached: landing"), std::string::npos) << d.output;
   EXPECT_NE(d.output.find("stopped: state idle"), std::string::npos) << d.output;
+}
+
+TEST(RunCli, SighupLandsLikeSigterm) {
+  Daemon d({"run", "--config", ambd::test::repo_path("config/ambd.json"), "--levitate",
+            "--duration-s", "20"});
+  ASSERT_TRUE(d.wait_for("state levitated")) << d.output;
+  d.signal(SIGHUP);
+  const int code = d.wait_exit();
+  EXPECT_EQ(code, 0) << d.output;
+  EXPECT_NE(d.output.find("SIGHUP: landing"), std::string::npos) << d.output;
+  EXPECT_NE(d.output.find("stopped: state idle"), std::string::npos) << d.output;
+}
+
+TEST(RunCli, AClosedLogPipeDoesNotKillTheDaemon) {
+  Daemon d({"run", "--config", ambd::test::repo_path("config/ambd.json"), "--levitate",
+            "--duration-s", "20"});
+  ASSERT_TRUE(d.wait_for("state levitated")) << d.output;
+  d.close_output();             // the log's reader is gone: SIGPIPE by default on the next line
+  d.signal(SIGTERM);            // its landing logs lines into the closed pipe
+  EXPECT_EQ(d.wait_exit(), 0);  // -1: killed by a signal
 }
 
 TEST(RunCli, SecondSignalStopsAtOnce) {

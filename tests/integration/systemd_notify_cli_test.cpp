@@ -2,7 +2,8 @@
 // socket as NOTIFY_SOCKET, WATCHDOG_USEC as systemd sets it. It must say READY=1, STATUS= with
 // the state, WATCHDOG=1 while it runs, STOPPING=1 at the end; and when its RT thread (alone) is
 // frozen -- stopped with ptrace, no hook in the daemon -- the pings must stop while the main
-// thread goes on, and come back when the thread does.
+// thread goes on, and come back when the thread does; when its main thread alone is frozen (a
+// disk stall), the pings must go on.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/ptrace.h>
@@ -14,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -62,8 +64,11 @@ TEST(SystemdNotifyCli, RunSendsReadyStatusWatchdogAndStopping) {
   const std::vector<Notification> all = collector.received();
   ASSERT_FALSE(all.empty());
 
-  // READY=1 first (with the state of its first periods), once.
-  EXPECT_EQ(all.front().text.rfind("READY=1\nSTATUS=", 0), 0u) << all.front().text;
+  // READY=1 first (with the state of its first periods), once. The watchdog thread may ping
+  // before it: it answers to the RT loop's heartbeat, not to the main thread's READY.
+  std::size_t first = 0;
+  while (first + 1 < all.size() && all[first].text == "WATCHDOG=1") ++first;
+  EXPECT_EQ(all[first].text.rfind("READY=1\nSTATUS=", 0), 0u) << all[first].text;
   EXPECT_EQ(count_lines(all, "READY=1"), 1u);
   // STATUS= followed the supervisor up, and down again after STOPPING=1.
   const std::size_t none = all.size();
@@ -94,15 +99,32 @@ pid_t rt_thread_of(pid_t pid) {
   return -1;
 }
 
-TEST(SystemdNotifyCli, FrozenRtThreadStopsTheWatchdogPings) {
+// What the watchdog saw while one thread of a running daemon was frozen for 1.2 s (six
+// watchdog timeouts) by ptrace.
+struct FreezeOutcome {
+  std::string skipped;                ///< why the freeze could not be done here ("" when it was)
+  std::size_t pings_alive = 0;        ///< in the 0.6 s before the freeze
+  std::size_t pings_late_frozen = 0;  ///< in the freeze's last 0.7 s
+  std::size_t pings_thawed = 0;       ///< in the 0.6 s after it
+  bool alive_while_frozen = false;    ///< the process still there, no STOPPING=1
+  int exit_code = -1;                 ///< after SIGTERM
+  bool stopping_sent = false;
+  std::string log;
+};
+
+// thread_of: the daemon's pid -> the tid to freeze (or -1).
+FreezeOutcome freeze_one_thread(const std::string& name,
+                                const std::function<pid_t(pid_t)>& thread_of) {
+  FreezeOutcome out;
   Manager m;
-  ASSERT_TRUE(m.socket.ok()) << m.socket.path();
+  EXPECT_TRUE(m.socket.ok()) << m.socket.path();
   NotifyCollector& collector = m.collector;
-  const fs::path log = ambd::test::scratch_path("ambd_notify_cli", "frozen.log");
+  const fs::path log = ambd::test::scratch_path("ambd_notify_cli", name + ".log");
 
   const std::string config = ambd::test::repo_path("config/ambd.json");
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
+  EXPECT_GE(pid, 0);
+  if (pid < 0) return out;
   if (pid == 0) {
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, STDOUT_FILENO);
@@ -122,41 +144,72 @@ TEST(SystemdNotifyCli, FrozenRtThreadStopsTheWatchdogPings) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
 
-  ASSERT_TRUE(collector.wait_for("READY=1", 10.0)) << log_text();
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
-  const std::size_t pings_alive = count_lines(collector.received(), "WATCHDOG=1");
-  EXPECT_GE(pings_alive, 3u);
-
-  const pid_t tid = rt_thread_of(pid);
-  ASSERT_GT(tid, 0) << log_text();
-  if (ptrace(PTRACE_SEIZE, tid, nullptr, nullptr) != 0) {
-    const int err = errno;
+  if (!collector.wait_for("READY=1", 10.0)) {
+    ADD_FAILURE() << "no READY=1: " << log_text();
     stop_daemon();
-    GTEST_SKIP() << "ptrace refused here (" << std::strerror(err) << "): cannot freeze one thread";
+    return out;
   }
-  ASSERT_EQ(ptrace(PTRACE_INTERRUPT, tid, nullptr, nullptr), 0) << std::strerror(errno);
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  out.pings_alive = count_lines(collector.received(), "WATCHDOG=1");
+
+  const pid_t tid = thread_of(pid);
+  if (tid <= 0) {
+    ADD_FAILURE() << "no such thread: " << log_text();
+    stop_daemon();
+    return out;
+  }
+  if (ptrace(PTRACE_SEIZE, tid, nullptr, nullptr) != 0) {
+    out.skipped =
+        std::string("ptrace refused here (") + std::strerror(errno) + "): cannot freeze one thread";
+    stop_daemon();
+    return out;
+  }
+  EXPECT_EQ(ptrace(PTRACE_INTERRUPT, tid, nullptr, nullptr), 0) << std::strerror(errno);
   int st = 0;
-  ASSERT_EQ(waitpid(tid, &st, __WALL), tid);
-  ASSERT_TRUE(WIFSTOPPED(st));
+  EXPECT_EQ(waitpid(tid, &st, __WALL), tid);
+  EXPECT_TRUE(WIFSTOPPED(st));
   const double frozen_at_s = collector.now_s();
 
-  // Frozen for 1.2 s, six watchdog timeouts: the pings owed for the periods before the freeze
-  // may still arrive in the first 0.5 s (how many depends on how late a loaded machine runs
-  // the main thread; the unit test pins that timing down on an injected clock), then none: the
-  // last 0.7 s, seven ping intervals, are silent.
+  // The pings owed for the periods before the freeze may still arrive in its first 0.5 s (how
+  // many depends on how late a loaded machine runs the pinging thread; the unit tests pin that
+  // down), so only the last 0.7 s, seven ping intervals, count.
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   const std::vector<Notification> during = collector.received();
-  EXPECT_EQ(pings_after(during, frozen_at_s + 0.5), 0u);
-  EXPECT_EQ(kill(pid, 0), 0);  // the process, and its main thread, still there
-  EXPECT_EQ(count_lines(during, "STOPPING=1"), 0u);
+  out.pings_late_frozen = pings_after(during, frozen_at_s + 0.5);
+  out.alive_while_frozen = kill(pid, 0) == 0 && count_lines(during, "STOPPING=1") == 0;
 
-  ASSERT_EQ(ptrace(PTRACE_DETACH, tid, nullptr, nullptr), 0) << std::strerror(errno);
+  EXPECT_EQ(ptrace(PTRACE_DETACH, tid, nullptr, nullptr), 0) << std::strerror(errno);
   const double thawed_at_s = collector.now_s();
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
-  EXPECT_GE(pings_after(collector.received(), thawed_at_s), 2u);
+  out.pings_thawed = pings_after(collector.received(), thawed_at_s);
 
-  EXPECT_EQ(stop_daemon(), 0) << log_text();
-  EXPECT_TRUE(collector.wait_for("STOPPING=1", 2.0));
+  out.exit_code = stop_daemon();
+  out.stopping_sent = collector.wait_for("STOPPING=1", 2.0);
+  out.log = log_text();
+  return out;
+}
+
+TEST(SystemdNotifyCli, FrozenRtThreadStopsTheWatchdogPings) {
+  const FreezeOutcome o = freeze_one_thread("frozen-rt", rt_thread_of);
+  if (!o.skipped.empty()) GTEST_SKIP() << o.skipped;
+  EXPECT_GE(o.pings_alive, 3u) << o.log;
+  EXPECT_EQ(o.pings_late_frozen, 0u) << o.log;
+  EXPECT_TRUE(o.alive_while_frozen) << o.log;  // the process, and its main thread, still there
+  EXPECT_GE(o.pings_thawed, 2u) << o.log;
+  EXPECT_EQ(o.exit_code, 0) << o.log;
+  EXPECT_TRUE(o.stopping_sent) << o.log;
+}
+
+// The main thread is the one that writes and fsyncs the event log: a disk stall freezes it as
+// this does. The rotor is still flown by the RT thread, so the watchdog must go on being fed.
+TEST(SystemdNotifyCli, FrozenMainThreadDoesNotStopTheWatchdogPings) {
+  const FreezeOutcome o = freeze_one_thread("frozen-main", [](pid_t pid) { return pid; });
+  if (!o.skipped.empty()) GTEST_SKIP() << o.skipped;
+  EXPECT_GE(o.pings_alive, 3u) << o.log;
+  EXPECT_GE(o.pings_late_frozen, 4u) << o.log;  // of seven intervals
+  EXPECT_TRUE(o.alive_while_frozen) << o.log;
+  EXPECT_EQ(o.exit_code, 0) << o.log;
+  EXPECT_TRUE(o.stopping_sent) << o.log;
 }
 
 }  // namespace

@@ -85,6 +85,9 @@ void stimulate(Bench& b, const Transition& row) {
     case Reason::kOverrunStreak:
       b.in.overrun_streak = c.overrun_streak_limit;
       return;
+    case Reason::kRigDeactivated:
+      b.in.rig_deactivated = true;
+      return;
     case Reason::kLevitationTimeout:
       b.rest_on_ring();  // the rotor does not lift
       return;
@@ -166,6 +169,7 @@ double expected_delay_s(const Transition& row, const SupervisorConfig& c) {
     case Reason::kRetry:
       return c.retry.delay_s;  // the fallback began just before the stimulus
     case Reason::kOverrunStreak:
+    case Reason::kRigDeactivated:
     case Reason::kSpeedOutOfSchedule:
     case Reason::kNotchDiverged:
     case Reason::kLevitateCommand:

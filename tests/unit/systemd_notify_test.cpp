@@ -1,12 +1,17 @@
 // sd_notify as ambd run sends it, received on a real unix datagram socket given as
-// NOTIFY_SOCKET: READY=1 once, STATUS= on change, WATCHDOG=1 at half WATCHDOG_USEC only while the
-// heartbeat advances (a frozen loop stops the pings), STOPPING=1 once and nothing after it.
+// NOTIFY_SOCKET: READY=1 once, STATUS= on change, STOPPING=1 once and nothing after it; and
+// from the watchdog thread WATCHDOG=1 at half WATCHDOG_USEC only while the heartbeat advances
+// (a frozen loop stops the pings).
+#include <atomic>
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "daemon/systemd_notify.hpp"
+#include "daemon/watchdog_thread.hpp"
 #include "tests/notify_socket.hpp"
 
 namespace ambd::daemon {
@@ -85,23 +90,22 @@ TEST(ServiceNotifications, ReadyOnceTheLoopRunsThenStatusOnChange) {
   ServiceNotifications service(notifier);
 
   LoopStatus starting;  // before the RT thread is in its periods
-  service.update(0.0, starting);
+  service.update(starting);
   starting.running = true;  // set-up done, no period yet
-  service.update(0.01, starting);
+  service.update(starting);
   EXPECT_EQ(m.take(0.01), 0u);
   EXPECT_FALSE(service.ready_sent());
 
-  service.update(0.02, running_status(100));
-  ASSERT_EQ(m.take(0.02), 2u);  // READY (with its STATUS), and the first ping
+  service.update(running_status(100));
+  ASSERT_EQ(m.take(0.02), 1u);  // READY (with its STATUS); the pings are the watchdog thread's
   EXPECT_EQ(m.received[0].text, "READY=1\nSTATUS=idle, zone A, SCHED_FIFO 80");
-  EXPECT_EQ(m.received[1].text, "WATCHDOG=1");
 
-  service.update(0.03, running_status(200));  // same text: nothing new
+  service.update(running_status(200));  // same text: nothing new
   EXPECT_EQ(m.take(0.03), 0u);
 
   LoopStatus levitated = running_status(300);
   levitated.state = supervisor::State::kLevitated;
-  service.update(0.04, levitated);
+  service.update(levitated);
   ASSERT_EQ(m.take(0.04), 1u);
   EXPECT_EQ(m.received.back().text, "STATUS=levitated, zone A, SCHED_FIFO 80");
 
@@ -110,7 +114,7 @@ TEST(ServiceNotifications, ReadyOnceTheLoopRunsThenStatusOnChange) {
   faulted.latched_trip = supervisor::Reason::kSensorFault;
   faulted.realtime = false;
   faulted.priority = 0;
-  service.update(0.05, faulted);
+  service.update(faulted);
   ASSERT_EQ(m.take(0.05), 1u);
   EXPECT_EQ(m.received.back().text,
             "STATUS=faulted, zone A, trip sensor_fault, SCHED_OTHER (no real time)");
@@ -119,13 +123,12 @@ TEST(ServiceNotifications, ReadyOnceTheLoopRunsThenStatusOnChange) {
   service.stopping("again");  // once
   ASSERT_EQ(m.take(0.06), 1u);
   EXPECT_EQ(m.received.back().text, "STOPPING=1\nSTATUS=stopping: SIGTERM");
-  // The landing still shows, and the loop's heartbeat still feeds the watchdog.
+  // The landing still shows.
   LoopStatus landing = running_status(600);
   landing.state = supervisor::State::kLanding;
-  service.update(20.0, landing);
-  ASSERT_EQ(m.take(20.0), 2u);
-  EXPECT_EQ(m.received[m.received.size() - 2].text, "STATUS=landing, zone A, SCHED_FIFO 80");
-  EXPECT_EQ(m.received.back().text, "WATCHDOG=1");
+  service.update(landing);
+  ASSERT_EQ(m.take(20.0), 1u);
+  EXPECT_EQ(m.received.back().text, "STATUS=landing, zone A, SCHED_FIFO 80");
   EXPECT_EQ(count_lines(m.received, "READY=1"), 1u);
   EXPECT_EQ(count_lines(m.received, "STOPPING=1"), 1u);
 }
@@ -136,67 +139,52 @@ TEST(ServiceNotifications, NoReadyAfterStopping) {
   SystemdNotifier notifier;
   ServiceNotifications service(notifier);
   service.stopping("SIGTERM before the loop ran");
-  service.update(0.1, running_status(100));
+  service.update(running_status(100));
   m.take(0.1);
   ASSERT_EQ(m.received.size(), 1u);
   EXPECT_EQ(m.received[0].text.rfind("STOPPING=1\n", 0), 0u);
   EXPECT_FALSE(service.ready_sent());
 }
 
-// The frozen-loop case: the heartbeat (the loop's period count in its snapshot) advances for
-// 1 s of an injected clock, then stops. With WATCHDOG_USEC = 100 ms the pings come every 50 ms
-// while it moves and stop with it, however long the main loop keeps polling.
-TEST(ServiceNotifications, AFrozenHeartbeatStopsTheWatchdogPings) {
+// The watchdog thread on a real clock (WATCHDOG_USEC 100 ms: a ping per 50 ms while the
+// heartbeat moves). The bounds are generous: they tell a thread that pings from one that does
+// not, not how punctual it is on a loaded machine.
+TEST(WatchdogThread, PingsWhileTheHeartbeatMovesAndStopsWithIt) {
   Manager m(0.1);
   ASSERT_TRUE(m.socket.ok());
-  SystemdNotifier notifier;
-  ServiceNotifications service(notifier);
-
-  const double poll_s = 0.02;  // the main loop's poll in daemon_run
-  const double freeze_at_s = 1.0;
-  std::uint64_t periods = 0;
-  std::size_t pings_at_freeze = 0;
-  double last_ping_s = -1.0;
-  for (int k = 1; k <= 150; ++k) {  // 3 s
-    const double t = k * poll_s;
-    if (t <= freeze_at_s) periods += 200;  // 10 kHz
-    service.update(t, running_status(periods));
-    const std::size_t before = m.pings();
-    m.take(t);
-    if (m.pings() > before) last_ping_s = t;
-    if (t <= freeze_at_s) pings_at_freeze = m.pings();
+  std::atomic<std::uint64_t> heartbeat{0};
+  WatchdogThread watchdog(heartbeat);
+  ASSERT_TRUE(watchdog.running());
+  const auto sleep_ms = [](int ms) { std::this_thread::sleep_for(std::chrono::milliseconds(ms)); };
+  for (int k = 0; k < 50; ++k) {  // 0.5 s alive
+    heartbeat.fetch_add(100);
+    sleep_ms(10);
+    m.take(0.0);
   }
-  // Alive: a ping per 50 ms (the 20 ms poll rounds each interval up to 60 ms): 1 s / 60 ms.
-  EXPECT_GE(pings_at_freeze, 16u);
-  EXPECT_LE(pings_at_freeze, 21u);
-  // Frozen for 2 s, 40 ping intervals: at most the one ping that attests the last periods
-  // (the loop moved since the ping before it), within one interval and a poll of the freeze;
-  // so systemd sees the freeze within 1.5 x WatchdogSec (+ a poll).
-  EXPECT_LE(m.pings(), pings_at_freeze + 1);
-  EXPECT_LE(last_ping_s, freeze_at_s + 0.05 + poll_s + 1e-9);
-  EXPECT_EQ(service.watchdog_pings(), m.pings());
-
-  // The loop comes back: so do the pings.
-  const std::size_t pings_frozen = m.pings();
-  service.update(3.1, running_status(periods + 1));
-  m.take(3.1);
-  EXPECT_EQ(m.pings(), pings_frozen + 1);
+  const std::size_t alive = m.pings();
+  EXPECT_GE(alive, 3u);
+  EXPECT_LE(alive, 11u);  // never faster than one per interval
+  sleep_ms(600);          // frozen: at most the ping that attests the last periods
+  m.take(0.0);
+  const std::size_t frozen = m.pings();
+  EXPECT_LE(frozen, alive + 1);
+  EXPECT_EQ(watchdog.pings(), frozen);
+  heartbeat.fetch_add(1);  // it moves again: so do the pings
+  sleep_ms(200);
+  m.take(0.0);
+  EXPECT_GT(m.pings(), frozen);
+  watchdog.stop();
+  EXPECT_FALSE(watchdog.running());
+  EXPECT_EQ(watchdog.failures(), 0u);
 }
 
-TEST(ServiceNotifications, NoWatchdogNoPings) {
+TEST(WatchdogThread, NoWatchdogNoThread) {
   NotifySocket socket;
   const ScopedEnv notify_socket("NOTIFY_SOCKET", socket.path());
   const ScopedEnv no_watchdog("WATCHDOG_USEC", "");
-  SystemdNotifier notifier;
-  EXPECT_FALSE(notifier.watchdog_timeout_s().has_value());
-  ServiceNotifications service(notifier);
-  std::vector<Notification> got;
-  for (int k = 1; k <= 50; ++k) {
-    service.update(k * 0.1, running_status(static_cast<std::uint64_t>(k) * 1000));
-    for (std::string& s : socket.drain()) got.push_back({0.0, std::move(s)});
-  }
-  EXPECT_EQ(count_lines(got, "READY=1"), 1u);
-  EXPECT_EQ(count_lines(got, "WATCHDOG=1"), 0u);
+  std::atomic<std::uint64_t> heartbeat{1};
+  WatchdogThread watchdog(heartbeat);
+  EXPECT_FALSE(watchdog.running());
 }
 
 }  // namespace
