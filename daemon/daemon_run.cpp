@@ -28,6 +28,7 @@
 #include "supervisor/supervisor.hpp"
 #include "web/api.hpp"
 #include "web/bearer_token.hpp"
+#include "web/capture_inbox.hpp"
 #include "web/command_inbox.hpp"
 #include "web/command_request.hpp"
 #include "web/status_board.hpp"
@@ -227,6 +228,7 @@ int run_daemon(const RunOptions& options) {
   // drains into the loop's queue, and read the status this thread copies to the board.
   web::CommandInbox inbox;
   web::StatusBoard board(cfg.loop.rate_hz);
+  web::CaptureInbox capture_inbox;  // GET /api/v1/capture: windows of the records' ring
   RtLoop loop(rig, *cfg.controller, supervisor, cfg.loop,
               LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
   if (options.web_port) cfg.web.port = *options.web_port;
@@ -248,6 +250,9 @@ int run_daemon(const RunOptions& options) {
               return web::read_command_request(body, plant, compensation);
             },
             [&records](const nlohmann::ordered_json& f) { records.record_web_command(f); },
+            {},
+            web::CaptureSource{records.log_dir(), &capture_inbox,
+                               cfg.records.trip_capture_s + cfg.records.trip_capture_after_s},
             {}});
   }
 
@@ -325,6 +330,7 @@ int run_daemon(const RunOptions& options) {
     shutdown_at = Clock::now();
     service.stopping(why);
     inbox.close();  // no operator command after the land
+    capture_inbox.close();
     log(kInfo, why + ": landing, then exit (waiting at most " +
                    std::to_string(options.land_timeout_s) + " s for idle)");
     if (!coils_off_and_settled(status) || options.levitate || script_levitates) {
@@ -341,6 +347,10 @@ int run_daemon(const RunOptions& options) {
     service.update(seconds_since(started), status);
     inbox.expire(Clock::now());
     inbox.drain_into(*commands);
+    capture_inbox.serve([&](double seconds_s) {
+      const double newest_s = records.capture().newest_t_s();
+      return records.capture().window(newest_s - seconds_s, newest_s);
+    });
 
     if (sig == SIGTERM || sig == SIGINT) {
       const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
@@ -385,6 +395,7 @@ int run_daemon(const RunOptions& options) {
   }
   service.stopping(exit_code == 0 ? "exit" : "forced exit");
   inbox.close();  // its answers go to the server's queue, still there
+  capture_inbox.close();
   if (server) server->stop();
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out

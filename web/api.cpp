@@ -6,44 +6,18 @@
 
 #include "daemon/config/json_reader.hpp"
 #include "supervisor/reason.hpp"
+#include "web/api_response.hpp"
+#include "web/captures_api.hpp"
 #include "web/event_lines.hpp"
 #include "web/status_json.hpp"
 
 namespace ambd::web {
 namespace {
 
-// Bytes a client sent (a path, a key in a body) may not be UTF-8: replaced, never thrown on.
-std::string dump(const nlohmann::ordered_json& j) {
-  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
-}
-
-ApiResponse json_response(int status, const nlohmann::ordered_json& body) {
-  return ApiResponse{status, "application/json", dump(body) + "\n", {}};
-}
-
-ApiResponse error(int status, const std::string& why) {
-  return json_response(status, {{"error", why}});
-}
-
 ApiResponse unauthorized() {
   ApiResponse r = error(401, "missing or wrong bearer token (Authorization: Bearer <token>)");
   r.headers.emplace_back("WWW-Authenticate", "Bearer");
   return r;
-}
-
-/// The value of key in a query "a=1&b=2"; nothing if absent.
-std::optional<std::string_view> query_value(std::string_view query, std::string_view key) {
-  while (!query.empty()) {
-    const std::size_t amp = query.find('&');
-    const std::string_view pair = query.substr(0, amp);
-    const std::size_t eq = pair.find('=');
-    if (pair.substr(0, eq) == key) {
-      return eq == std::string_view::npos ? std::string_view{} : pair.substr(eq + 1);
-    }
-    if (amp == std::string_view::npos) break;
-    query.remove_prefix(amp + 1);
-  }
-  return std::nullopt;
 }
 
 /// A non-negative decimal integer, whole; nothing otherwise.
@@ -64,6 +38,9 @@ constexpr Route kRoutes[] = {
     {"/api/v1/events", "GET", false},
     {"/api/v1/commands", "POST", true},
     {"/metrics", "GET", false},
+    {"/api/v1/captures", "GET", false},
+    {"/api/v1/captures/", "GET", false},  // a path ending in '/': a prefix, {name} follows
+    {"/api/v1/capture", "GET", false},
 };
 
 }  // namespace
@@ -75,7 +52,10 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
   const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
-    if (path == r.path) route = &r;
+    const std::string_view p = r.path;
+    if (p.ends_with('/') ? path.size() > p.size() && path.starts_with(p) : path == p) {
+      route = &r;
+    }
   }
   if (route == nullptr) return respond(error(404, "no such resource: " + std::string(path)));
   if (request.method != route->method) {
@@ -101,6 +81,7 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
                                metrics_text(c_.status.read(), c_.sessions ? c_.sessions() : 0),
                                {}});
   }
+  if (serve_captures(c_.captures, c_.axis_names, path, query, respond, c_.defer)) return;
   // /api/v1/events
   std::uint64_t since = 0;
   if (const auto v = query_value(query, "since")) {

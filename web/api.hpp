@@ -16,6 +16,7 @@
 
 #include "supervisor/operator_command.hpp"
 #include "web/bearer_token.hpp"
+#include "web/capture_inbox.hpp"
 #include "web/command_inbox.hpp"
 #include "web/status_board.hpp"
 
@@ -50,7 +51,12 @@ struct ApiContext {
   std::function<void(const nlohmann::ordered_json& fields)> audit;
   /// The server's open connections (for /metrics).
   std::function<std::size_t()> sessions;
+  CaptureSource captures{};
+  /// Runs work on the server's thread, not the caller's (the main thread's answers that take
+  /// long to format); empty: where it is called.
+  std::function<void(std::function<void()>)> defer;
 };
+using Defer = std::function<void(std::function<void()>)>;
 
 class Api {
  public:
@@ -68,6 +74,8 @@ class Api {
   void refused_by_transport(const ApiRequest& request, int status, const std::string& why) const;
   /// The server's count of open connections, for /metrics.
   void set_sessions(std::function<std::size_t()> sessions) { c_.sessions = std::move(sessions); }
+  /// The server's way to run work on its thread (ApiContext::defer).
+  void set_defer(Defer defer) { c_.defer = std::move(defer); }
 
  private:
   /// Whether the request carries the token; a failure counts against its client.

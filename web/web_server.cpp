@@ -166,6 +166,7 @@ struct WebServer::Impl {
     acceptor.listen(net::socket_base::max_listen_connections, ec);
     check(ec, "listen");
     api.set_sessions([this] { return sessions.load(); });
+    api.set_defer([this](std::function<void()> work) { net::post(io, std::move(work)); });
   }
 
   void accept() {
