@@ -20,6 +20,7 @@ packages=(
   qemu-system-x86      # the ctest systemd_vm: boots Debian 12 with systemd as PID 1 (tests/systemd/vm/)
   mmdebstrap           # ... its root fs, from the Debian mirror apt uses here
   e2fsprogs            # ... as an ext4 image (mkfs.ext4 -d)
+  python3-prometheus-client  # tests/web/metrics_format_test.py: /metrics through a real parser
 )
 
 missing=()

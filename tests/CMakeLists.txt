@@ -81,3 +81,10 @@ add_test(NAME package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_deb.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
 set_tests_properties(package PROPERTIES LABELS package TIMEOUT 300)
+
+# GET /metrics through Debian's Prometheus parser (python3-prometheus-client, so Debian's own
+# python3, not another one on PATH): the daemon on the sim rig, scraped while levitated.
+add_test(NAME web_metrics_format
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/metrics_format_test.py
+                 $<TARGET_FILE:ambd> ${PROJECT_SOURCE_DIR}/config/ambd.json)
+set_tests_properties(web_metrics_format PROPERTIES LABELS web TIMEOUT 120)

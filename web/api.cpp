@@ -45,7 +45,11 @@ constexpr Route kRoutes[] = {
 
 }  // namespace
 
-void Api::handle(const ApiRequest& request, const Respond& respond) {
+void Api::handle(const ApiRequest& request, const Respond& respond_to_client) {
+  const Respond respond = [this, respond_to_client](ApiResponse r) {
+    responses_.count(r.status);
+    respond_to_client(std::move(r));
+  };
   const std::string_view target = request.target;
   const std::size_t q = target.find('?');
   const std::string_view path = target.substr(0, q);
@@ -76,10 +80,11 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
     return respond(json_response(200, status_json(c_.status.read(), c_.axis_names)));
   }
   if (path == "/metrics") {
-    return respond(ApiResponse{200,
-                               "text/plain; version=0.0.4",
-                               metrics_text(c_.status.read(), c_.sessions ? c_.sessions() : 0),
-                               {}});
+    return respond(ApiResponse{
+        200,
+        "text/plain; version=0.0.4",
+        metrics_text(c_.status.read(), c_.axis_names, c_.sessions ? c_.sessions() : 0, responses_),
+        {}});
   }
   if (serve_captures(c_.captures, c_.axis_names, path, query, respond, c_.defer)) return;
   // /api/v1/events

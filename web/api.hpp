@@ -18,6 +18,7 @@
 #include "web/bearer_token.hpp"
 #include "web/capture_inbox.hpp"
 #include "web/command_inbox.hpp"
+#include "web/metrics_text.hpp"
 #include "web/status_board.hpp"
 
 namespace ambd::web {
@@ -86,6 +87,7 @@ class Api {
 
   ApiContext c_;
   FailedAttempts failures_;
+  ResponseCounts responses_;
 };
 
 }  // namespace ambd::web

@@ -1,7 +1,6 @@
 #pragma once
-// GET /api/v1/status and GET /metrics: the status board's snapshot as JSON (units in the key
-// names) and in the Prometheus text format (version 0.0.4).
-#include <cstddef>
+// GET /api/v1/status: the status board's snapshot as JSON (units in the key names); the same
+// snapshot in the Prometheus text format is metrics_text.hpp's.
 #include <string>
 #include <vector>
 
@@ -13,8 +12,5 @@ namespace ambd::web {
 
 [[nodiscard]] nlohmann::ordered_json status_json(const StatusSnapshot& s,
                                                  const std::vector<std::string>& axis_names);
-
-/// web_sessions: the server's open connections.
-[[nodiscard]] std::string metrics_text(const StatusSnapshot& s, std::size_t web_sessions);
 
 }  // namespace ambd::web

@@ -8,6 +8,11 @@
 
 namespace ambd::daemon {
 
+/// The upper bounds [us] of the wake-up latency's Prometheus histogram (GET /metrics): the
+/// loop publishes how many periods fell below each.
+inline constexpr std::array<std::size_t, 9> kLatencyBucketBounds_us{5,   10,  20,   50,  100,
+                                                                    200, 500, 1000, 2000};
+
 class LatencyHistogram {
  public:
   static constexpr std::size_t kBins = 2000;  // 0..2 ms in 1 us bins
@@ -38,6 +43,19 @@ class LatencyHistogram {
     return count_ == 0 ? 0.0 : sum_s_ / static_cast<double>(count_);
   }
   [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
+  [[nodiscard]] double sum_s() const noexcept { return sum_s_; }
+  /// For each of bounds_us (ascending, at most kBins): the count of durations below it,
+  /// cumulative. One pass over the bins; real-time safe.
+  template <std::size_t N>
+  void counts_below(const std::array<std::size_t, N>& bounds_us,
+                    std::array<std::uint64_t, N>& counts) const noexcept {
+    std::uint64_t seen = 0;
+    std::size_t bin = 0;
+    for (std::size_t k = 0; k < N; ++k) {
+      for (; bin < bounds_us[k] && bin < kBins; ++bin) seen += bins_[bin];
+      counts[k] = seen;
+    }
+  }
 
  private:
   std::array<std::uint64_t, kBins + 1> bins_{};

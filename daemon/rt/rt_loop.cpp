@@ -351,6 +351,9 @@ void RtLoop::publish_status() noexcept {
   s.latency_p50_s = latency_.quantile_s(0.5);
   s.latency_p99_s = latency_.quantile_s(0.99);
   s.latency_max_s = latency_.max_s();
+  latency_.counts_below(kLatencyBucketBounds_us, s.latency_below);
+  s.latency_count = latency_.count();
+  s.latency_sum_s = latency_.sum_s();
   s.compute_mean_s = compute_.mean_s();
   s.compute_max_s = compute_.max_s();
   s.runout_calibrating = runout_end_s_ >= 0.0;

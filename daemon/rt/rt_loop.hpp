@@ -10,6 +10,7 @@
 // CommandQueue, at most one per period), events and telemetry out (SPSC rings that drop and
 // count when full), and a status snapshot out (a ParamMailbox the RT side writes), so nothing
 // a non-RT thread does can hold the loop up.
+#include <array>
 #include <atomic>
 #include <cstdint>
 
@@ -97,6 +98,11 @@ struct LoopStatus {
   double compute_mean_s = 0.0;  ///< wake-up to rig.write done
   double compute_max_s = 0.0;
   std::uint64_t overruns = 0;  ///< periods whose work ended past the next deadline
+  /// Periods whose wake-up latency was below each of kLatencyBucketBounds_us (cumulative),
+  /// all periods timed, and their latencies' sum: a histogram for /metrics.
+  std::array<std::uint64_t, kLatencyBucketBounds_us.size()> latency_below{};
+  std::uint64_t latency_count = 0;
+  double latency_sum_s = 0.0;
   // Channel and guard counters.
   std::uint64_t bad_samples = 0;
   std::uint64_t non_finite_commands = 0;

@@ -1,0 +1,152 @@
+#include "web/metrics_text.hpp"
+
+#include <cstdio>
+
+#include "control/dsp/iso14839.hpp"
+#include "supervisor/reason.hpp"
+#include "supervisor/state.hpp"
+
+namespace ambd::web {
+namespace {
+
+std::string number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+void family(std::string& out, const char* name, const char* type, const char* help) {
+  out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n";
+}
+
+void sample(std::string& out, const std::string& name, double value,
+            const std::string& labels = "") {
+  out += name + (labels.empty() ? "" : "{" + labels + "}") + " " + number(value) + "\n";
+}
+
+void metric(std::string& out, const char* name, const char* type, const char* help, double value) {
+  family(out, name, type, help);
+  sample(out, name, value);
+}
+
+std::string label(const char* key, std::string_view value) {
+  return std::string(key) + "=\"" + std::string(value) + "\"";
+}
+
+/// One sample per value of an enumeration, 1 for the present one.
+template <typename Enum>
+void one_hot(std::string& out, const char* name, const char* help, const char* key,
+             std::size_t count, Enum present) {
+  family(out, name, "gauge", help);
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto e = static_cast<Enum>(i);
+    sample(out, name, e == present ? 1.0 : 0.0, label(key, to_string(e)));
+  }
+}
+
+using control::to_string;
+using supervisor::to_string;
+
+}  // namespace
+
+std::string metrics_text(const StatusSnapshot& s, const std::vector<std::string>& axis_names,
+                         std::size_t web_sessions, const ResponseCounts& responses) {
+  const daemon::LoopStatus& l = s.loop;
+  std::string out;
+  one_hot(out, "ambd_state", "The supervisor's state (1: the present one)", "state",
+          supervisor::kStateCount, l.state);
+  one_hot(out, "ambd_mode", "The controller's mode (1: the present one)", "mode", 3, l.mode);
+  one_hot(out, "ambd_iso_zone", "ISO 14839-2 displacement zone of the worst axis (1: present)",
+          "zone", 4, l.zone);
+  metric(out, "ambd_displacement_clearance_ratio", "gauge",
+         "The worst axis's displacement as a fraction of the clearance", l.displacement_fraction);
+  family(out, "ambd_displacement_meters", "gauge", "Rotor displacement per axis (newest sample)");
+  for (std::size_t a = 0; a < axis_names.size() && a < l.displacement_m.size(); ++a) {
+    sample(out, "ambd_displacement_meters", l.displacement_m[a], label("axis", axis_names[a]));
+  }
+  family(out, "ambd_current_reference_amperes", "gauge", "Coil current reference per axis");
+  for (std::size_t a = 0; a < axis_names.size() && a < l.current_ref_A.size(); ++a) {
+    sample(out, "ambd_current_reference_amperes", l.current_ref_A[a], label("axis", axis_names[a]));
+  }
+  metric(out, "ambd_alarms", "gauge", "The supervisor's alarm bits (docs/supervisor.md)",
+         static_cast<double>(l.alarms));
+  metric(out, "ambd_speed_hz", "gauge", "The measured rotor speed", l.speed_hz);
+  metric(out, "ambd_coils_on", "gauge", "1 while the coils are energised", l.coils_on ? 1.0 : 0.0);
+  metric(out, "ambd_loop_running", "gauge", "1 while the RT loop runs its periods",
+         l.running ? 1.0 : 0.0);
+  metric(out, "ambd_loop_realtime", "gauge", "1 if SCHED_FIFO, mlockall and affinity were granted",
+         l.realtime ? 1.0 : 0.0);
+  metric(out, "ambd_control_rate_hz", "gauge", "The loop's configured rate", s.rate_hz);
+
+  // Wake-up latency: the histogram (the buckets a lab aggregates over rigs), and the loop's
+  // own quantiles over the run at its 1 us resolution.
+  const char* h = "ambd_wakeup_latency_seconds";
+  family(out, h, "histogram",
+         "The RT loop's wake-up latency (actual wake-up - deadline) per period");
+  for (std::size_t k = 0; k < daemon::kLatencyBucketBounds_us.size(); ++k) {
+    sample(out, std::string(h) + "_bucket", static_cast<double>(l.latency_below[k]),
+           label("le", number(static_cast<double>(daemon::kLatencyBucketBounds_us[k]) * 1e-6)));
+  }
+  sample(out, std::string(h) + "_bucket", static_cast<double>(l.latency_count),
+         label("le", "+Inf"));
+  sample(out, std::string(h) + "_sum", l.latency_sum_s);
+  sample(out, std::string(h) + "_count", static_cast<double>(l.latency_count));
+  family(out, "ambd_wakeup_latency_quantile_seconds", "gauge",
+         "The RT loop's wake-up latency quantiles over the run (quantile 1: the maximum)");
+  const std::pair<const char*, double> quantiles[] = {
+      {"0.5", l.latency_p50_s}, {"0.99", l.latency_p99_s}, {"1", l.latency_max_s}};
+  for (const auto& [q, v] : quantiles) {
+    sample(out, "ambd_wakeup_latency_quantile_seconds", v, label("quantile", q));
+  }
+  metric(out, "ambd_compute_mean_seconds", "gauge", "A period's mean work (wake-up to rig write)",
+         l.compute_mean_s);
+  metric(out, "ambd_compute_max_seconds", "gauge", "The longest period's work so far",
+         l.compute_max_s);
+  metric(out, "ambd_periods_total", "counter", "Control periods run",
+         static_cast<double>(l.periods));
+  metric(out, "ambd_overruns_total", "counter", "Periods whose work ended past the next deadline",
+         static_cast<double>(l.overruns));
+  metric(out, "ambd_bad_samples_total", "counter", "Samples the loop's sanity check refused",
+         static_cast<double>(l.bad_samples));
+  metric(out, "ambd_non_finite_commands_total", "counter",
+         "Controller outputs that were not finite (never sent to the rig)",
+         static_cast<double>(l.non_finite_commands));
+  metric(out, "ambd_rig_errors_total", "counter", "Rig reads or writes that failed",
+         static_cast<double>(l.rig_errors));
+  metric(out, "ambd_commands_taken_total", "counter", "Operator commands the loop took",
+         static_cast<double>(l.commands_taken));
+  metric(out, "ambd_telemetry_dropped_total", "counter", "Telemetry records dropped (ring full)",
+         static_cast<double>(l.telemetry_dropped));
+  metric(out, "ambd_events_dropped_total", "counter", "Loop events dropped (queue full)",
+         static_cast<double>(l.events_dropped));
+  metric(out, "ambd_runout_table_valid", "gauge", "1 if the controller has a runout table",
+         l.runout_valid ? 1.0 : 0.0);
+
+  metric(out, "ambd_touchdowns_total", "counter", "Drops with the rotor up (all runs)",
+         static_cast<double>(s.counters.touchdowns));
+  metric(out, "ambd_trips_total", "counter", "Automatic trips (all runs)",
+         static_cast<double>(s.counters.trips));
+  metric(out, "ambd_levitations_total", "counter", "Levitations started (all runs)",
+         static_cast<double>(s.counters.starts));
+  metric(out, "ambd_landings_total", "counter", "Landing ramps completed (all runs)",
+         static_cast<double>(s.counters.landings));
+  metric(out, "ambd_levitated_seconds_total", "counter", "Time with the coils on (all runs)",
+         s.counters.levitated_s);
+
+  metric(out, "ambd_web_sessions", "gauge", "Open connections to the web API",
+         static_cast<double>(web_sessions));
+  family(out, "ambd_web_responses_total", "counter",
+         "The API's answers by status code (code \"other\": any code not listed)");
+  for (std::size_t k = 0; k <= ResponseCounts::kCodes.size(); ++k) {
+    sample(
+        out, "ambd_web_responses_total", static_cast<double>(responses.at(k)),
+        label("code", k < ResponseCounts::kCodes.size() ? std::to_string(ResponseCounts::kCodes[k])
+                                                        : std::string("other")));
+  }
+  metric(out, "ambd_status_publications_total", "counter",
+         "Status snapshots the main thread has published (moves while the daemon drains)",
+         static_cast<double>(s.sequence));
+  return out;
+}
+
+}  // namespace ambd::web
