@@ -1,8 +1,12 @@
 #include "daemon/ctl.hpp"
 
+#include <signal.h>
+
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -43,9 +47,77 @@ int exit_code_of(int status) {
 
 int usage(const std::string& why) {
   std::cerr << "ambd ctl: " << why
-            << " (status, metrics, events [N], levitate, land, set-speed HZ, compensation on|off, "
-               "calibrate-runout S, reset)\n";
+            << " (status, metrics, events [N] [--since N] [--follow], captures [NAME], capture S, "
+               "levitate, land, set-speed HZ, compensation on|off, calibrate-runout S, reset)\n";
   return kUsage;
+}
+
+// A word in a URL as sent: what is not unreserved (RFC 3986) percent-encoded, so a name
+// cannot add a query or a path; the server judges what is left.
+std::string url_word(const std::string& w) {
+  std::string out;
+  for (const char c : w) {
+    const bool unreserved = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') ||
+                            (c >= '0' && c <= '9') || c == '-' || c == '.' || c == '_' || c == '~';
+    if (unreserved) {
+      out += c;
+    } else {
+      static constexpr char kHex[] = "0123456789ABCDEF";
+      out += '%';
+      out += kHex[(static_cast<unsigned char>(c) >> 4) & 0xF];
+      out += kHex[static_cast<unsigned char>(c) & 0xF];
+    }
+  }
+  return out;
+}
+
+volatile sig_atomic_t g_interrupted = 0;
+extern "C" void on_interrupt(int) {
+  g_interrupted = 1;
+}
+
+// events --follow: each event as a JSON line, polling /api/v1/events?since=next; Ctrl-C ends
+// it (0), a daemon that stops answering ends it (4), an error answer ends it by its code.
+int follow_events(const CtlOptions& o, const std::string& token) {
+  struct sigaction sa {};
+  sa.sa_handler = on_interrupt;
+  sigemptyset(&sa.sa_mask);
+  (void)sigaction(SIGINT, &sa, nullptr);
+  (void)sigaction(SIGTERM, &sa, nullptr);
+  std::uint64_t since = o.since;
+  while (g_interrupted == 0) {
+    const web::HttpAnswer a =
+        web::http_request(o.host, o.port, "GET", "/api/v1/events?since=" + std::to_string(since),
+                          "", token, o.timeout_s);
+    if (g_interrupted != 0) break;
+    if (a.status == 0) {
+      std::cerr << "ambd ctl: " << a.error << "\n";
+      return 4;
+    }
+    if (a.status != 200) {
+      std::cout << a.body << std::flush;
+      std::cerr << "ambd ctl: HTTP " << a.status << "\n";
+      return exit_code_of(a.status);
+    }
+    std::uint64_t count = 0;
+    try {
+      const nlohmann::ordered_json j = nlohmann::ordered_json::parse(a.body);
+      for (const auto& e : j.at("events")) std::cout << e.dump() << "\n";
+      std::cout << std::flush;
+      since = j.at("next").get<std::uint64_t>();
+      count = j.at("count").get<std::uint64_t>();
+    } catch (const nlohmann::json::exception& e) {
+      std::cerr << "ambd ctl: not an events answer: " << e.what() << "\n";
+      return 4;
+    }
+    if (count > 0) continue;  // there may be more at once
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::milliseconds(static_cast<long>(o.poll_s * 1000.0));
+    while (g_interrupted == 0 && std::chrono::steady_clock::now() < until) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  return 0;
 }
 
 }  // namespace
@@ -66,12 +138,23 @@ int run_ctl(const CtlOptions& o) {
     }
   };
   const std::string& verb = w[0];
+  if ((o.follow || o.since > 0) && verb != "events") {
+    return usage("--since and --follow are for events");
+  }
   if (verb == "status" && need(1)) {
     target = "/api/v1/status";
   } else if (verb == "metrics" && need(1)) {
     target = "/metrics";
   } else if (verb == "events" && (need(1) || need(2))) {
-    target = "/api/v1/events?since=" + (need(2) ? w[1] : std::string("0"));
+    target = "/api/v1/events?since=" + (need(2) ? url_word(w[1]) : std::to_string(o.since));
+    if (o.follow) {
+      if (need(2)) return usage("events: N or --since N, not both");
+      return follow_events(o, read_token(token_path(o)));
+    }
+  } else if (verb == "captures" && (need(1) || need(2))) {
+    target = "/api/v1/captures" + (need(2) ? "/" + url_word(w[1]) : std::string());
+  } else if (verb == "capture" && need(2)) {
+    target = "/api/v1/capture?seconds=" + url_word(w[1]);
   } else if ((verb == "levitate" || verb == "land" || verb == "reset") && need(1)) {
     body = {{"command", verb}};
   } else if (verb == "set-speed" && need(2)) {

@@ -185,6 +185,9 @@ int main(int argc, char** argv) {
   ctl_cmd->add_option(
       "--token-file", ctl_options.token_file,
       "the bearer token (default $STATE_DIRECTORY/web-token, else var/lib/web-token)");
+  ctl_cmd->add_option("--since", ctl_options.since, "events: the lines after line N");
+  ctl_cmd->add_flag("--follow,-f", ctl_options.follow,
+                    "events: print each event as a JSON line and poll for more until Ctrl-C");
   ctl_cmd->add_option("words", ctl_options.words, "the command and its argument")->required();
 
   std::string check_path;
