@@ -21,6 +21,7 @@ packages=(
   mmdebstrap           # ... its root fs, from the Debian mirror apt uses here
   e2fsprogs            # ... as an ext4 image (mkfs.ext4 -d)
   python3-prometheus-client  # tests/web/metrics_format_test.py: /metrics through a real parser
+  clang-14 libclang-rt-14-dev  # tests/fuzz: libFuzzer (libclang_rt.fuzzer) and its sanitizers
 )
 
 missing=()

@@ -88,3 +88,19 @@ add_test(NAME web_metrics_format
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/metrics_format_test.py
                  $<TARGET_FILE:ambd> ${PROJECT_SOURCE_DIR}/config/ambd.json)
 set_tests_properties(web_metrics_format PROPERTIES LABELS web TIMEOUT 120)
+
+# Fuzz targets (label fuzz, tests/fuzz): libFuzzer needs clang, the main build is g++, so the
+# test builds tests/fuzz as a project of its own with clang++-14 against this build's static
+# libraries (listed here in link order), then runs each target for a fixed time.
+set(AMBD_FUZZ_SECONDS 6 CACHE STRING "Seconds each fuzz target runs in the ctest fuzz")
+find_program(AMBD_CLANGXX NAMES clang++-14 clang++)
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/fuzz/ambd_libs.cmake
+     CONTENT "set(AMBD_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\")
+set(AMBD_LIBS $<TARGET_FILE:ambd_web> $<TARGET_FILE:ambd_records> $<TARGET_FILE:ambd_config> \
+$<TARGET_FILE:ambd_design> $<TARGET_FILE:ambd_rt> $<TARGET_FILE:ambd_rig> \
+$<TARGET_FILE:ambd_controllers> $<TARGET_FILE:ambd_supervisor> $<TARGET_FILE:ambd_plant> \
+$<TARGET_FILE:ambd_dsp>)
+")
+add_test(NAME fuzz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
+                           ${CMAKE_BINARY_DIR}/fuzz ${AMBD_CLANGXX} ${AMBD_FUZZ_SECONDS})
+set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
