@@ -51,6 +51,14 @@ inline Reply command(int port, const std::string& body, const std::string& token
   return request(port, http::verb::post, "/api/v1/commands", body, token);
 }
 
+/// A whole file's bytes (empty if it cannot be read).
+inline std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 // A command in the background (through /bin/sh), its stdout and stderr in a file.
 class Process {
  public:
@@ -70,12 +78,7 @@ class Process {
       waitpid(pid_, nullptr, 0);
     }
   }
-  [[nodiscard]] std::string output() const {
-    std::ifstream in(out_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  [[nodiscard]] std::string output() const { return file_text(out_); }
   /// Sends sig and waits: the exit code (-1 if it did not exit by itself).
   int stop(int sig = SIGTERM) {
     if (!waited_) kill(pid_, sig);
