@@ -79,7 +79,8 @@ std::string metrics_text(const StatusSnapshot& s, const std::vector<std::string>
   metric(out, "ambd_control_rate_hz", "gauge", "The loop's configured rate", s.rate_hz);
 
   // Wake-up latency: the histogram (the buckets a lab aggregates over rigs), and the loop's
-  // own quantiles over the run at its 1 us resolution.
+  // own percentiles over the run at its 1 us resolution (gauges: promtool's lint keeps the
+  // quantile label for summaries).
   const char* h = "ambd_wakeup_latency_seconds";
   family(out, h, "histogram",
          "The RT loop's wake-up latency (actual wake-up - deadline) per period");
@@ -91,13 +92,12 @@ std::string metrics_text(const StatusSnapshot& s, const std::vector<std::string>
          label("le", "+Inf"));
   sample(out, std::string(h) + "_sum", l.latency_sum_s);
   sample(out, std::string(h) + "_count", static_cast<double>(l.latency_count));
-  family(out, "ambd_wakeup_latency_quantile_seconds", "gauge",
-         "The RT loop's wake-up latency quantiles over the run (quantile 1: the maximum)");
-  const std::pair<const char*, double> quantiles[] = {
-      {"0.5", l.latency_p50_s}, {"0.99", l.latency_p99_s}, {"1", l.latency_max_s}};
-  for (const auto& [q, v] : quantiles) {
-    sample(out, "ambd_wakeup_latency_quantile_seconds", v, label("quantile", q));
-  }
+  metric(out, "ambd_wakeup_latency_p50_seconds", "gauge",
+         "The RT loop's median wake-up latency over the run", l.latency_p50_s);
+  metric(out, "ambd_wakeup_latency_p99_seconds", "gauge",
+         "The RT loop's 99th-percentile wake-up latency over the run", l.latency_p99_s);
+  metric(out, "ambd_wakeup_latency_max_seconds", "gauge",
+         "The RT loop's longest wake-up latency over the run", l.latency_max_s);
   metric(out, "ambd_compute_mean_seconds", "gauge", "A period's mean work (wake-up to rig write)",
          l.compute_mean_s);
   metric(out, "ambd_compute_max_seconds", "gauge", "The longest period's work so far",

@@ -130,8 +130,7 @@ TEST(WebApiCli, StatusCommandsErrorsAndTheLoopKeepsRunning) {
   EXPECT_EQ(metrics.status, 200);
   EXPECT_NE(metrics.body.find("ambd_state{state=\"levitated\"} 1"), std::string::npos)
       << metrics.body;
-  EXPECT_NE(metrics.body.find("ambd_wakeup_latency_quantile_seconds{quantile=\"0.99\"}"),
-            std::string::npos);
+  EXPECT_NE(metrics.body.find("ambd_wakeup_latency_p99_seconds "), std::string::npos);
   EXPECT_NE(metrics.body.find("ambd_touchdowns_total 0"), std::string::npos);
   std::this_thread::sleep_for(100ms);  // the main thread flushes the log every 20 ms
   const Reply events = request(port, http::verb::get, "/api/v1/events?since=0");
