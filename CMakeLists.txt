@@ -90,6 +90,9 @@ ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim ambd_web PRIVATE PkgConfig::LI
 add_executable(ambd daemon/main.cpp)
 target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)
 
+# web/ui: the dashboard's assets (npm + esbuild), built with the binary.
+include(cmake/web_ui.cmake)
+
 include(packaging/package.cmake)
 
 if(AMBD_BUILD_TESTS)

@@ -30,6 +30,7 @@
 #include "web/bearer_token.hpp"
 #include "web/command_inbox.hpp"
 #include "web/command_request.hpp"
+#include "web/static_files.hpp"
 #include "web/status_board.hpp"
 #include "web/web_server.hpp"
 
@@ -135,6 +136,8 @@ std::unique_ptr<web::WebServer> make_web_server(const WebConfig& cfg, const std:
   context.public_read = public_read;
   context.command_timeout =
       std::chrono::milliseconds(static_cast<long>(cfg.command_timeout_s * 1000.0));
+  context.ui_dir = cfg.ui_dir.empty() ? web::default_ui_dir() : std::filesystem::path(cfg.ui_dir);
+  log(kInfo, "web: dashboard from " + context.ui_dir.string());
   api = std::make_unique<web::Api>(std::move(context));
   web::ServerLimits limits;
   limits.read_timeout_s = cfg.read_timeout_s;
@@ -248,7 +251,9 @@ int run_daemon(const RunOptions& options) {
               return web::read_command_request(body, plant, compensation);
             },
             [&records](const nlohmann::ordered_json& f) { records.record_web_command(f); },
-            {}});
+            {},
+            {},
+            cfg.supervisor.compensation.theta_schedule});
   }
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread, the RT

@@ -6,6 +6,7 @@
 #                               its own folder, so /etc/ambd holds the same tree as config/
 #   /usr/share/ambd/            every shipped config: plants, controllers, scenarios, supervisor
 #                               files, operator scripts (read-only reference data)
+#   /usr/share/ambd/ui/         the dashboard's built assets (web/ui)
 #   /usr/share/doc/ambd/        docs/, copyright, changelog.gz
 #   /lib/systemd/system/ambd.service, /usr/lib/sysusers.d/ambd.conf
 # `cmake --install build/ci --prefix /usr` (with DESTDIR for a staging root) installs the same
@@ -36,6 +37,9 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/packaging/conffiles "${conffiles_text}")
 # ambd.json is in /etc/ambd; every other shipped config (ambd_compound.json, scenarios, ...).
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ambd
         FILES_MATCHING PATTERN "*.json" PATTERN "ambd.json" EXCLUDE)
+
+# The dashboard's built assets (cmake/web_ui.cmake), web.ui_dir's default for /usr/bin/ambd.
+install(DIRECTORY ${AMBD_UI_DIST}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ambd/ui)
 
 install(FILES config/ambd.service DESTINATION ${AMBD_UNIT_DIR})
 # lib/, not CMAKE_INSTALL_LIBDIR: sysusers.d has no multiarch folder.

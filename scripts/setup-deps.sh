@@ -20,7 +20,12 @@ packages=(
   qemu-system-x86      # the ctest systemd_vm: boots Debian 12 with systemd as PID 1 (tests/systemd/vm/)
   mmdebstrap           # ... its root fs, from the Debian mirror apt uses here
   e2fsprogs            # ... as an ext4 image (mkfs.ext4 -d)
+  nodejs               # web/ui: the dashboard's build (esbuild) and its browser test (Playwright)
+  chromium             # tests/e2e: the browser the dashboard's test drives, headless
 )
+# npm for the dashboard's build, unless node came with its own (NodeSource's nodejs package
+# bundles npm and conflicts with Debian's).
+if ! command -v npm >/dev/null; then packages+=(npm); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -18,6 +18,11 @@ struct SchedulePoint {
   /// A modal notch's conical phase (compound_controller.hpp); every point has one or none.
   bool has_conical = false;
   double conical_theta_rad = 0.0;
+  /// The stable interval of theta at this speed, when the schedule file records it (`ambd
+  /// analyze --theta-schedule`'s stable_deg): shown to the operator, not used by the loop.
+  bool has_stable = false;
+  double stable_from_rad = 0.0;
+  double stable_to_rad = 0.0;
 };
 
 struct LevitationConfig {

@@ -81,3 +81,14 @@ add_test(NAME package
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/check_deb.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
 set_tests_properties(package PROPERTIES LABELS package TIMEOUT 300)
+
+# The dashboard in a browser (tests/e2e/dashboard_test.mjs): Playwright (playwright-core from
+# web/ui's lock) drives Debian's chromium headless against `ambd run` on the sim rig; its
+# screenshot is build/<preset>/tests/e2e/dashboard.png.
+find_program(AMBD_CHROMIUM chromium)
+add_test(NAME e2e_dashboard
+         COMMAND ${AMBD_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/dashboard_test.mjs
+                 --ambd $<TARGET_FILE:ambd> --config ${PROJECT_SOURCE_DIR}/config/ambd_compound.json
+                 --modules ${AMBD_UI_NODE_MODULES} --out ${CMAKE_CURRENT_BINARY_DIR}/e2e
+                 --chromium ${AMBD_CHROMIUM})
+set_tests_properties(e2e_dashboard PROPERTIES LABELS e2e TIMEOUT 180)

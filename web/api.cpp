@@ -7,7 +7,9 @@
 #include "daemon/config/json_reader.hpp"
 #include "supervisor/reason.hpp"
 #include "web/event_lines.hpp"
+#include "web/static_files.hpp"
 #include "web/status_json.hpp"
+#include "web/supervisor_json.hpp"
 
 namespace ambd::web {
 namespace {
@@ -59,12 +61,16 @@ struct Route {
   const char* method;
   bool write;
 };
+// One route a line.
+// clang-format off
 constexpr Route kRoutes[] = {
     {"/api/v1/status", "GET", false},
     {"/api/v1/events", "GET", false},
     {"/api/v1/commands", "POST", true},
     {"/metrics", "GET", false},
+    {"/api/v1/supervisor", "GET", false},
 };
+// clang-format on
 
 }  // namespace
 
@@ -76,6 +82,9 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     if (path == r.path) route = &r;
+  }
+  if (route == nullptr && !path.starts_with("/api/")) {
+    return respond(serve_static(c_.ui_dir, request.method, path));  // the dashboard
   }
   if (route == nullptr) return respond(error(404, "no such resource: " + std::string(path)));
   if (request.method != route->method) {
@@ -94,6 +103,9 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
   }
   if (path == "/api/v1/status") {
     return respond(json_response(200, status_json(c_.status.read(), c_.axis_names)));
+  }
+  if (path == "/api/v1/supervisor") {
+    return respond(json_response(200, supervisor_json(c_.theta_schedule)));
   }
   if (path == "/metrics") {
     return respond(ApiResponse{200,

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "supervisor/config.hpp"
 #include "supervisor/operator_command.hpp"
 #include "web/bearer_token.hpp"
 #include "web/command_inbox.hpp"
@@ -50,6 +51,10 @@ struct ApiContext {
   std::function<void(const nlohmann::ordered_json& fields)> audit;
   /// The server's open connections (for /metrics).
   std::function<std::size_t()> sessions;
+  /// The dashboard's asset root (web/static_files.hpp), served at / and /assets/.
+  std::filesystem::path ui_dir;
+  /// For GET /api/v1/supervisor.
+  std::vector<supervisor::SchedulePoint> theta_schedule;
 };
 
 class Api {

@@ -1,7 +1,9 @@
 #include "daemon/config/supervisor_config.hpp"
 
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "daemon/config/plant_params.hpp"
 #include "supervisor/theta_schedule.hpp"
@@ -92,10 +94,14 @@ void optional_section(ObjectReader& parent, std::string_view key, SupervisorConf
 // The analysis a generated schedule records per point (ambd analyze --theta-schedule,
 // docs/stability.md): read strictly and checked, not used at run time. theta_deg must lie in
 // its stable interval; an interval is [from, to] with from < to, at most a turn wide.
-void read_schedule_analysis(ObjectReader& p, const std::string& prefix, double theta_deg) {
-  auto interval = [&](const std::string& name, bool contains_theta) {
+// Gives the stable interval [deg] if there is one.
+std::optional<std::array<double, 2>> read_schedule_analysis(ObjectReader& p,
+                                                            const std::string& prefix,
+                                                            double theta_deg) {
+  auto interval = [&](const std::string& name,
+                      bool contains_theta) -> std::optional<std::array<double, 2>> {
     const std::string key = prefix + name;
-    if (!p.has(key)) return;
+    if (!p.has(key)) return std::nullopt;
     const ArrayReader a = p.array(key);
     if (a.size() != 2) a.fail_here("needs [from_deg, to_deg]");
     const double from = a.number(0, Range{-720.0, 720.0});
@@ -105,10 +111,12 @@ void read_schedule_analysis(ObjectReader& p, const std::string& prefix, double t
     if (contains_theta && std::isfinite(theta_deg) && !(theta_deg >= from && theta_deg <= to)) {
       a.fail_here(prefix + "theta_deg lies outside its stable interval");
     }
+    return std::array<double, 2>{from, to};
   };
-  interval("stable_deg", true);
-  interval("first_order_deg", false);
+  const auto stable = interval("stable_deg", true);
+  (void)interval("first_order_deg", false);
   if (p.has(prefix + "margin_deg")) (void)p.number(prefix + "margin_deg", Range{0.0, 180.0});
+  return stable;
 }
 
 }  // namespace
@@ -124,12 +132,17 @@ std::vector<supervisor::SchedulePoint> read_theta_schedule(const ArrayReader& po
     s.theta_rad =
         deg ? p.number("theta_deg", Range{-720.0, 720.0}) * std::numbers::pi / 180.0
             : p.number("theta_rad", Range{-4.0 * std::numbers::pi, 4.0 * std::numbers::pi});
-    read_schedule_analysis(p, "", deg ? s.theta_rad * 180.0 / std::numbers::pi : NAN);
+    if (const auto stable =
+            read_schedule_analysis(p, "", deg ? s.theta_rad * 180.0 / std::numbers::pi : NAN)) {
+      s.has_stable = true;
+      s.stable_from_rad = (*stable)[0] * std::numbers::pi / 180.0;
+      s.stable_to_rad = (*stable)[1] * std::numbers::pi / 180.0;
+    }
     s.has_conical = p.has("conical_theta_deg");
     if (s.has_conical) {
       const double conical_deg = p.number("conical_theta_deg", Range{-720.0, 720.0});
       s.conical_theta_rad = conical_deg * std::numbers::pi / 180.0;
-      read_schedule_analysis(p, "conical_", conical_deg);
+      (void)read_schedule_analysis(p, "conical_", conical_deg);
     }
     p.finish();
     out.push_back(s);

@@ -17,6 +17,8 @@ WebConfig read_web_config(config::ObjectReader& root) {
   c.allow_plain_http = section->boolean("allow_plain_http", c.allow_plain_http);
   c.read_timeout_s = section->number("read_timeout_s", c.read_timeout_s, {0.1, 600.0});
   c.command_timeout_s = section->number("command_timeout_s", c.command_timeout_s, {0.01, 60.0});
+  c.ui_dir = section->string("ui_dir", c.ui_dir);
+  if (!c.ui_dir.empty()) c.ui_dir = config::resolve_config_path(section->source(), c.ui_dir);
   section->finish();
   return c;
 }

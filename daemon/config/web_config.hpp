@@ -21,6 +21,9 @@ struct WebConfig {
   bool allow_plain_http = false;
   double read_timeout_s = 10.0;    ///< a request's header and body must arrive within this
   double command_timeout_s = 2.0;  ///< a command with no reply from the loop by then: 504
+  /// The dashboard's built assets (resolved against the config's folder). Empty: found from
+  /// the binary (web::default_ui_dir: the build's web/ui/dist, or /usr/share/ambd/ui).
+  std::string ui_dir;
 };
 
 /// The optional "web" section (unknown keys are errors).

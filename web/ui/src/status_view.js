@@ -1,0 +1,48 @@
+// The status tiles (GET /api/v1/status, or the stream's state messages): speed, theta, ISO zone
+// per axis, displacement and current per axis, the loop's figures, counters.
+import { el, fmt } from './dom.js';
+
+function tile(label, value, cls = '') {
+  return el('div', { class: `tile ${cls}` }, el('span', { class: 'k', text: label }), el('span', { class: 'v', text: value }));
+}
+
+/// The ISO 14839 zone of each axis: per axis when the status has them, else the worst one.
+export function zonesPerAxis(s) {
+  if (s.iso_zones && typeof s.iso_zones === 'object') return s.iso_zones;
+  const axes = Object.keys(s.displacement_m ?? {});
+  return Object.fromEntries(axes.map((a) => [a, s.iso_zone]));
+}
+
+/// The theta in effect: the status's, when it carries one.
+export function thetaOf(s) {
+  for (const v of [s.theta_deg, s.theta?.theta_deg, s.notch?.theta_deg]) if (Number.isFinite(v)) return v;
+  return null;
+}
+
+export function renderStatus(container, s) {
+  const loop = s.loop ?? {};
+  const lc = s.loop_counters ?? {};
+  const c = s.counters ?? {};
+  const zones = zonesPerAxis(s);
+  const theta = thetaOf(s);
+  const perAxis = s.iso_zones ? '' : ' (worst)';
+  container.dataset.sequence = s.snapshot?.sequence ?? '';
+  container.replaceChildren(
+    tile('speed', `${fmt(s.speed_hz)} Hz`, 'big'),
+    tile(theta === null ? 'theta (not in status)' : 'theta', theta === null ? '-' : `${fmt(theta)} deg`, 'big'),
+    ...Object.entries(zones).map(([a, z]) => tile(`ISO zone ${a}${perAxis}`, z ?? '-', `zone zone-${z}`)),
+    ...Object.entries(s.displacement_m ?? {}).map(([a, v]) => tile(`displacement ${a}`, `${fmt(v * 1e6, 2)} um`)),
+    ...Object.entries(s.current_ref_A ?? {}).map(([a, v]) => tile(`current ref ${a}`, `${fmt(v, 3)} A`)),
+    tile('coils', s.coils_on ? 'on' : 'off'),
+    tile('trip', s.latched_trip ?? '-', s.latched_trip && s.latched_trip !== 'none' ? 'alarm' : ''),
+    tile('loop', `${fmt(loop.control_rate_hz / 1000, 0)} kHz, ${loop.realtime ? `FIFO ${loop.priority}` : 'not RT'}`),
+    tile('wake-up p50/p99/max [us]', `${fmt(loop.wakeup_latency_p50_us, 0)}/${fmt(loop.wakeup_latency_p99_us, 0)}/${fmt(loop.wakeup_latency_max_us, 0)}`),
+    tile('compute mean/max [us]', `${fmt(loop.compute_mean_us)}/${fmt(loop.compute_max_us, 0)}`),
+    tile('overruns', String(loop.overruns ?? '-'), loop.overruns > 0 ? 'soft' : ''),
+    tile('bad samples', String(lc.bad_samples ?? '-')),
+    tile('telemetry dropped', String(lc.telemetry_dropped ?? '-')),
+    tile('levitated', `${fmt(c.levitated_h, 2)} h, ${c.starts ?? '-'} starts`),
+    tile('touchdowns/trips', `${c.touchdowns ?? '-'}/${c.trips ?? '-'}`),
+    tile('runout', s.runout?.calibrating ? 'calibrating' : s.runout?.table_valid ? 'table valid' : 'none'),
+  );
+}
