@@ -55,7 +55,7 @@ grep -q '^-rwxr-xr-x root/root /usr/bin/ambd$' "$tmp/listing" || fail "/usr/bin/
 
 expected=(/usr/bin/ambd /lib/systemd/system/ambd.service /usr/lib/sysusers.d/ambd.conf
           /usr/share/doc/ambd/copyright /usr/share/doc/ambd/changelog.gz
-          /etc/ambd/ambd.json)
+          /etc/ambd/ambd.json /usr/share/ambd/ui/index.html)
 # Every shipped config but ambd.json (in /etc/ambd) is in /usr/share/ambd, every file of docs/
 # in /usr/share/doc/ambd.
 while IFS= read -r f; do expected+=("/usr/share/ambd/$f"); done < <(

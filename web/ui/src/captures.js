@@ -4,13 +4,13 @@ import { get, markAvailable, markNotAvailable, request, why } from './api.js';
 import { el } from './dom.js';
 import { plotCsv } from './charts.js';
 
-/// The list's entries as {name, detail}, whether the answer is an array or {captures: [...]},
-/// of names or of objects with a name.
+/// The list's entries as {name, detail}: {captures: [{name, size_bytes, time, reason}]}
+/// (docs/web-api.md), or a bare array of names.
 export function captureEntries(body) {
   const list = Array.isArray(body) ? body : body?.captures ?? [];
   return list.map((c) => (typeof c === 'string' ? { name: c, detail: '' } : {
     name: c.name,
-    detail: [c.time, c.reason ?? c.trip, Number.isFinite(c.bytes) ? `${Math.round(c.bytes / 1024)} KiB` : ''].filter(Boolean).join(', '),
+    detail: [c.time, c.reason, Number.isFinite(c.size_bytes) ? `${Math.round(c.size_bytes / 1024)} KiB` : ''].filter(Boolean).join(', '),
   }));
 }
 
@@ -24,9 +24,7 @@ export class CaptureList {
 
   async poll() {
     const a = await get('/api/v1/captures');
-    if (a.status === 404 && typeof a.body === 'object' && String(a.body.error ?? '').includes('no such resource')) {
-      return markNotAvailable(this.panel, '/api/v1/captures', a);
-    }
+    if (a.status === 404) return markNotAvailable(this.panel, '/api/v1/captures', a);
     if (!a.ok) return;
     markAvailable(this.panel);
     const entries = captureEntries(a.body);
