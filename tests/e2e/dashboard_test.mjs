@@ -136,8 +136,11 @@ try {
         return /server: /.test(t) ? t : '';
       });
     };
-    const offAnswer = await setKrc(0);
-    check(offAnswer.includes('applied'), `K_rc 0 applied (${offAnswer})`);
+    // As weak as the schema allows (0 switches the repetitive controller's learning off).
+    const weakest = Math.max(0, krc.min ?? 0);
+    if (!check(krc.live === true, `${krc.key} may change while levitated`)) throw new Error('K_rc not live');
+    const offAnswer = await setKrc(weakest);
+    check(offAnswer.includes('applied'), `K_rc ${weakest} applied (${offAnswer})`);
     if (streamAnswer.status() === 404) {
       skip('the 3x force bar: GET /api/v1/stream answers 404 (no stream in this daemon yet)');
     } else {
