@@ -76,7 +76,7 @@ function onStatus(s) {
   const badge = $('state-badge');
   badge.textContent = s.state;
   badge.dataset.state = s.state;
-  $('mode').textContent = `${s.mode}${s.coils_on ? ', coils on' : ''}`;
+  $('mode').textContent = s.coils_on ? `${s.mode === 'pid' ? 'PID' : s.mode}` : 'coils off';
   ui.diagram?.show(s.state);
   const allowed = ui.diagram?.commandsIn(s.state);
   for (const b of document.querySelectorAll('#commands button')) {
