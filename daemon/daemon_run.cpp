@@ -33,6 +33,7 @@
 #include "web/capture_inbox.hpp"
 #include "web/command_inbox.hpp"
 #include "web/command_request.hpp"
+#include "web/static_files.hpp"
 #include "web/status_board.hpp"
 #include "web/web_server.hpp"
 
@@ -139,6 +140,8 @@ std::unique_ptr<web::WebServer> make_web_server(const WebConfig& cfg, const std:
   context.public_read = public_read;
   context.command_timeout =
       std::chrono::milliseconds(static_cast<long>(cfg.command_timeout_s * 1000.0));
+  context.ui_dir = cfg.ui_dir.empty() ? web::default_ui_dir() : std::filesystem::path(cfg.ui_dir);
+  log(kInfo, "web: dashboard from " + context.ui_dir.string());
   api = std::make_unique<web::Api>(std::move(context));
   web::ServerLimits limits;
   limits.read_timeout_s = cfg.read_timeout_s;
@@ -242,21 +245,19 @@ int run_daemon(const RunOptions& options) {
     server = make_web_server(
         cfg.web, path, records, api,
         web::ApiContext{
-            inbox,
-            board,
-            records.event_log_path(),
-            axis_names,
-            "",
-            true,
-            std::chrono::milliseconds(2000),
-            [&plant, compensation](std::string_view body) {
-              return web::read_command_request(body, plant, compensation);
-            },
-            [&records](const nlohmann::ordered_json& f) { records.record_web_command(f); },
-            {},
-            web::CaptureSource{records.log_dir(), &capture_inbox,
-                               cfg.records.trip_capture_s + cfg.records.trip_capture_after_s},
-            {}});
+            .inbox = inbox,
+            .status = board,
+            .event_log = records.event_log_path(),
+            .axis_names = axis_names,
+            .read_command =
+                [&plant, compensation](std::string_view body) {
+                  return web::read_command_request(body, plant, compensation);
+                },
+            .audit = [&records](const nlohmann::ordered_json& f) { records.record_web_command(f); },
+            .captures = web::CaptureSource{records.log_dir(), &capture_inbox,
+                                           cfg.records.trip_capture_s +
+                                               cfg.records.trip_capture_after_s},
+            .theta_schedule = cfg.supervisor.compensation.theta_schedule});
   }
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread, the RT

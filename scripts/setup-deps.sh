@@ -22,7 +22,12 @@ packages=(
   e2fsprogs            # ... as an ext4 image (mkfs.ext4 -d)
   python3-prometheus-client  # tests/web/metrics_format_test.py: /metrics through a real parser
   clang-14 libclang-rt-14-dev  # tests/fuzz: libFuzzer (libclang_rt.fuzzer) and its sanitizers
+  nodejs               # web/ui: the dashboard's build (esbuild) and its browser test (Playwright)
+  chromium             # tests/e2e: the browser the dashboard's test drives, headless
 )
+# npm for the dashboard's build, unless node came with its own (NodeSource's nodejs package
+# bundles npm and conflicts with Debian's).
+if ! command -v npm >/dev/null; then packages+=(npm); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -104,3 +104,13 @@ $<TARGET_FILE:ambd_dsp>)
 add_test(NAME fuzz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
                            ${CMAKE_BINARY_DIR}/fuzz ${AMBD_CLANGXX} ${AMBD_FUZZ_SECONDS})
 set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
+# The dashboard in a browser (tests/e2e/dashboard_test.mjs): Playwright (playwright-core from
+# web/ui's lock) drives Debian's chromium headless against `ambd run` on the sim rig; its
+# screenshot is build/<preset>/tests/e2e/dashboard.png.
+find_program(AMBD_CHROMIUM chromium)
+add_test(NAME e2e_dashboard
+         COMMAND ${AMBD_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e/dashboard_test.mjs
+                 --ambd $<TARGET_FILE:ambd> --config ${PROJECT_SOURCE_DIR}/config/ambd_compound.json
+                 --modules ${AMBD_UI_NODE_MODULES} --out ${CMAKE_CURRENT_BINARY_DIR}/e2e
+                 --chromium ${AMBD_CHROMIUM})
+set_tests_properties(e2e_dashboard PROPERTIES LABELS e2e TIMEOUT 180)

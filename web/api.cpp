@@ -9,7 +9,9 @@
 #include "web/api_response.hpp"
 #include "web/captures_api.hpp"
 #include "web/event_lines.hpp"
+#include "web/static_files.hpp"
 #include "web/status_json.hpp"
+#include "web/supervisor_json.hpp"
 
 namespace ambd::web {
 namespace {
@@ -33,6 +35,8 @@ struct Route {
   const char* method;
   bool write;
 };
+// One route a line.
+// clang-format off
 constexpr Route kRoutes[] = {
     {"/api/v1/status", "GET", false},
     {"/api/v1/events", "GET", false},
@@ -41,7 +45,9 @@ constexpr Route kRoutes[] = {
     {"/api/v1/captures", "GET", false},
     {"/api/v1/captures/", "GET", false},  // a path ending in '/': a prefix, {name} follows
     {"/api/v1/capture", "GET", false},
+    {"/api/v1/supervisor", "GET", false},
 };
+// clang-format on
 
 }  // namespace
 
@@ -61,6 +67,9 @@ void Api::handle(const ApiRequest& request, const Respond& respond_to_client) {
       route = &r;
     }
   }
+  if (route == nullptr && !path.starts_with("/api/")) {
+    return respond(serve_static(c_.ui_dir, request.method, path));  // the dashboard
+  }
   if (route == nullptr) return respond(error(404, "no such resource: " + std::string(path)));
   if (request.method != route->method) {
     if (route->write) audit(request, "", 405, "method not allowed");
@@ -78,6 +87,9 @@ void Api::handle(const ApiRequest& request, const Respond& respond_to_client) {
   }
   if (path == "/api/v1/status") {
     return respond(json_response(200, status_json(c_.status.read(), c_.axis_names)));
+  }
+  if (path == "/api/v1/supervisor") {
+    return respond(json_response(200, supervisor_json(c_.theta_schedule)));
   }
   if (path == "/metrics") {
     return respond(ApiResponse{

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "supervisor/config.hpp"
 #include "supervisor/operator_command.hpp"
 #include "web/bearer_token.hpp"
 #include "web/capture_inbox.hpp"
@@ -56,6 +57,10 @@ struct ApiContext {
   /// Runs work on the server's thread, not the caller's (the main thread's answers that take
   /// long to format); empty: where it is called.
   std::function<void(std::function<void()>)> defer;
+  /// The dashboard's asset root (web/static_files.hpp), served at / and /assets/.
+  std::filesystem::path ui_dir;
+  /// For GET /api/v1/supervisor.
+  std::vector<supervisor::SchedulePoint> theta_schedule;
 };
 using Defer = std::function<void(std::function<void()>)>;
 
