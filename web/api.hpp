@@ -42,25 +42,25 @@ struct ApiResponse {
 struct ApiContext {
   CommandInbox& inbox;
   const StatusBoard& status;
-  std::filesystem::path event_log;
-  std::vector<std::string> axis_names;
-  std::string token;
+  std::filesystem::path event_log{};
+  std::vector<std::string> axis_names{};
+  std::string token{};
   bool public_read = true;  ///< reads without a token
   std::chrono::milliseconds command_timeout{2000};
   /// The body of POST /api/v1/commands as a command; throws config::ConfigError.
-  std::function<supervisor::OperatorCommand(std::string_view body)> read_command;
+  std::function<supervisor::OperatorCommand(std::string_view body)> read_command{};
   /// One line in the event log per write attempt ("web_command"); any thread.
-  std::function<void(const nlohmann::ordered_json& fields)> audit;
+  std::function<void(const nlohmann::ordered_json& fields)> audit{};
   /// The server's open connections (for /metrics).
-  std::function<std::size_t()> sessions;
+  std::function<std::size_t()> sessions{};
   CaptureSource captures{};
   /// Runs work on the server's thread, not the caller's (the main thread's answers that take
   /// long to format); empty: where it is called.
-  std::function<void(std::function<void()>)> defer;
+  std::function<void(std::function<void()>)> defer{};
   /// The dashboard's asset root (web/static_files.hpp), served at / and /assets/.
-  std::filesystem::path ui_dir;
+  std::filesystem::path ui_dir{};
   /// For GET /api/v1/supervisor.
-  std::vector<supervisor::SchedulePoint> theta_schedule;
+  std::vector<supervisor::SchedulePoint> theta_schedule{};
 };
 using Defer = std::function<void(std::function<void()>)>;
 
