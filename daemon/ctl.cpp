@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -35,7 +37,7 @@ std::string read_token(const std::string& path) {
 
 int exit_code_of(int status) {
   if (status >= 200 && status < 300) return 0;
-  if (status == 409) return 1;
+  if (status == 409 || status == 422) return 1;
   if (status == 401 || status == 429) return 3;
   if (status >= 400 && status < 500) return 2;
   return 4;
@@ -44,8 +46,39 @@ int exit_code_of(int status) {
 int usage(const std::string& why) {
   std::cerr << "ambd ctl: " << why
             << " (status, metrics, events [N], levitate, land, set-speed HZ, compensation on|off, "
-               "calibrate-runout S, reset)\n";
+               "calibrate-runout S, reset, params get|set KEY=VALUE...|validate KEY=VALUE...)\n";
   return kUsage;
+}
+
+// "repetitive.gain_A_per_A=0.008" ... as a merge patch {"repetitive": {"gain_A_per_A": 0.008}}
+// ("null" for a null); empty with why set if a word is not KEY=VALUE.
+nlohmann::json params_patch(const std::vector<std::string>& words, std::string& why) {
+  nlohmann::json patch = nlohmann::json::object();
+  for (std::size_t i = 2; i < words.size(); ++i) {
+    const std::string& w = words[i];
+    const std::size_t eq = w.find('=');
+    const std::size_t dot = w.find('.');
+    if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+      why = "not SECTION.KEY=VALUE: " + w;
+      return nullptr;
+    }
+    const std::string value = w.substr(eq + 1);
+    nlohmann::json v;
+    if (value == "null") {
+      v = nullptr;
+    } else {
+      try {
+        std::size_t used = 0;
+        v = std::stod(value, &used);
+        if (used != value.size()) throw std::invalid_argument(value);
+      } catch (const std::exception&) {
+        why = "not a number: " + w;
+        return nullptr;
+      }
+    }
+    patch[w.substr(0, dot)][w.substr(dot + 1, eq - dot - 1)] = v;
+  }
+  return patch;
 }
 
 }  // namespace
@@ -55,6 +88,7 @@ int run_ctl(const CtlOptions& o) {
   if (w.empty()) return usage("which command?");
   std::string method = "GET", target;
   nlohmann::json body;
+  std::string params_body;  // params set/validate
   auto need = [&](std::size_t n) { return w.size() == n; };
   auto number = [&](const std::string& s, double& out) {
     try {
@@ -84,6 +118,15 @@ int run_ctl(const CtlOptions& o) {
     body = {{"command", "calibrate_runout"}, {"duration_s", s}};
   } else if (verb == "compensation" && need(2) && (w[1] == "on" || w[1] == "off")) {
     body = {{"command", w[1] == "on" ? "enable_compensation" : "disable_compensation"}};
+  } else if (verb == "params" && need(2) && w[1] == "get") {
+    target = "/api/v1/params";
+  } else if (verb == "params" && w.size() > 2 && (w[1] == "set" || w[1] == "validate")) {
+    std::string why;
+    const nlohmann::json patch = params_patch(w, why);
+    if (patch.is_null()) return usage("params " + w[1] + ": " + why);
+    method = w[1] == "set" ? "PATCH" : "POST";
+    target = w[1] == "set" ? "/api/v1/params" : "/api/v1/params/validate";
+    params_body = patch.dump();
   } else {
     return usage("not a command: " + verb + (w.size() > 1 ? " ..." : ""));
   }
@@ -93,12 +136,13 @@ int run_ctl(const CtlOptions& o) {
   }
   const std::string path = token_path(o);
   const std::string token = read_token(path);
-  if (method == "POST" && token.empty()) {
+  if (method != "GET" && token.empty()) {
     std::cerr << "ambd ctl: no token in " << path << " (--token-file)\n";
     return 3;
   }
-  const web::HttpAnswer a = web::http_request(
-      o.host, o.port, method, target, body.is_null() ? "" : body.dump(), token, o.timeout_s);
+  const web::HttpAnswer a =
+      web::http_request(o.host, o.port, method, target, body.is_null() ? params_body : body.dump(),
+                        token, o.timeout_s);
   if (a.status == 0) {
     std::cerr << "ambd ctl: " << a.error << "\n";
     return 4;

@@ -14,11 +14,13 @@ struct CtlOptions {
   std::string token_file;
   double timeout_s = 5.0;
   /// status | metrics | events [N] | levitate | land | set-speed HZ | compensation on|off |
-  /// calibrate-runout S | reset
+  /// calibrate-runout S | reset | params get | params set KEY=VALUE... |
+  /// params validate KEY=VALUE... (KEY: SECTION.KEY as GET /api/v1/params lists them)
   std::vector<std::string> words;
 };
 
-/// Exit codes: 0 2xx; 1 409 (the supervisor refused); 2 bad usage or another 4xx (400, 404,
+/// Exit codes: 0 2xx; 1 409 or 422 (the supervisor or the parameter validation refused); 2 bad
+/// usage or another 4xx (400, 404,
 /// 405, 413); 3 401 or 429 (the token); 4 no answer or 5xx.
 int run_ctl(const CtlOptions& options);
 

@@ -18,8 +18,11 @@
 
 #include "control/controllers/compensation_control.hpp"
 #include "daemon/config/daemon_config.hpp"
+#include "daemon/config/live_param_validation.hpp"
+#include "daemon/config/live_params.hpp"
 #include "daemon/config/operator_script.hpp"
 #include "daemon/records/event_log.hpp"
+#include "daemon/records/live_param_service.hpp"
 #include "daemon/records/records.hpp"
 #include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
@@ -30,6 +33,7 @@
 #include "web/bearer_token.hpp"
 #include "web/command_inbox.hpp"
 #include "web/command_request.hpp"
+#include "web/params_api.hpp"
 #include "web/status_board.hpp"
 #include "web/web_server.hpp"
 
@@ -223,12 +227,27 @@ int run_daemon(const RunOptions& options) {
   auto telemetry = std::make_unique<TelemetryRing>();
   auto status_box = std::make_unique<StatusBox>();
   auto runout_box = std::make_unique<RunoutBox>();
+  auto params_box = std::make_unique<LoopParamsBox>();
+  // The live parameters: the config's set, then the persisted one over it after the same
+  // validation (a set that no longer validates stops the start, exit 2, before any period).
+  const config::LiveParamValidator validator(sim_rig.plant(), *cfg.controller,
+                                             cfg.computation_delay_samples, 1.0 / cfg.loop.rate_hz,
+                                             supervisor.schedule());
+  LiveParamService params(
+      config::live_params_of(*cfg.controller, cfg.loop.limiter, 1.0 / cfg.loop.rate_hz), validator,
+      *params_box, [&records](const nlohmann::json& persist, const nlohmann::ordered_json& f) {
+        return records.record_param_change(persist, f);
+      });
+  params.apply_persisted(records.params().params(), records.params().file().string());
+  if (params.revision() > 0) log(kInfo, "params: " + records.params().file().string() + " applied");
+  web::ParamsApi params_api(params);
   // The web server's side of the channels: its sessions post to the inbox, which this thread
   // drains into the loop's queue, and read the status this thread copies to the board.
   web::CommandInbox inbox;
   web::StatusBoard board(cfg.loop.rate_hz);
   RtLoop loop(rig, *cfg.controller, supervisor, cfg.loop,
-              LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
+              LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get(),
+                           params_box.get()});
   if (options.web_port) cfg.web.port = *options.web_port;
   std::unique_ptr<web::Api> api;
   std::unique_ptr<web::WebServer> server;
@@ -248,7 +267,8 @@ int run_daemon(const RunOptions& options) {
               return web::read_command_request(body, plant, compensation);
             },
             [&records](const nlohmann::ordered_json& f) { records.record_web_command(f); },
-            {}});
+            {},
+            &params_api});
   }
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread, the RT
@@ -306,6 +326,9 @@ int run_daemon(const RunOptions& options) {
       records.on_event(e);
     }
     if (e.kind == LoopEvent::Kind::kReply) (void)inbox.deliver(e.reply);
+    if (e.kind == LoopEvent::Kind::kNotice && e.notice == LoopNotice::kThetaOverrideEnded) {
+      params.theta_override_ended(e.value);
+    }
   };
 
   // Everything the loop has sent since the last call: events, telemetry, the newest status.
@@ -325,6 +348,7 @@ int run_daemon(const RunOptions& options) {
     shutdown_at = Clock::now();
     service.stopping(why);
     inbox.close();  // no operator command after the land
+    params_api.close();
     log(kInfo, why + ": landing, then exit (waiting at most " +
                    std::to_string(options.land_timeout_s) + " s for idle)");
     if (!coils_off_and_settled(status) || options.levitate || script_levitates) {
@@ -341,6 +365,7 @@ int run_daemon(const RunOptions& options) {
     service.update(seconds_since(started), status);
     inbox.expire(Clock::now());
     inbox.drain_into(*commands);
+    params_api.drain(status.speed_hz, status.coils_on);
 
     if (sig == SIGTERM || sig == SIGINT) {
       const char* name = sig == SIGTERM ? "SIGTERM" : "SIGINT";
@@ -358,6 +383,13 @@ int run_daemon(const RunOptions& options) {
     while (!shutting_down && next_script_command < script.size() &&
            script[next_script_command].t_s <= seconds_since(started)) {
       const config::TimedCommand& c = script[next_script_command++];
+      if (c.kind == config::CommandKind::kSetParams) {  // the live parameter path, not the loop's
+        const ParamAnswer a =
+            params.change({c.params, "script", c.why, false}, status.speed_hz, status.coils_on);
+        log(a.status == 200 ? kInfo : kWarning,
+            "script: set_params " + std::to_string(a.status) + " " + a.body.dump());
+        continue;
+      }
       const auto command = operator_command(c, next_id++);
       const bool queued = command && commands->try_push(*command);
       log(queued ? kInfo : kWarning,
@@ -385,6 +417,7 @@ int run_daemon(const RunOptions& options) {
   }
   service.stopping(exit_code == 0 ? "exit" : "forced exit");
   inbox.close();  // its answers go to the server's queue, still there
+  params_api.close();
   if (server) server->stop();
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out

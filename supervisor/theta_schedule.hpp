@@ -39,6 +39,11 @@ class ThetaSchedule {
   }
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
+  /// The speeds it covers, [first, last] [Hz] (0, 0 when empty).
+  [[nodiscard]] double first_speed_hz() const noexcept { return size_ ? points_[0].speed_hz : 0.0; }
+  [[nodiscard]] double last_speed_hz() const noexcept {
+    return size_ ? points_[size_ - 1].speed_hz : 0.0;
+  }
 
  private:
   [[nodiscard]] std::optional<double> interpolate(double speed_hz,

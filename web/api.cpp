@@ -7,6 +7,7 @@
 #include "daemon/config/json_reader.hpp"
 #include "supervisor/reason.hpp"
 #include "web/event_lines.hpp"
+#include "web/params_api.hpp"
 #include "web/status_json.hpp"
 
 namespace ambd::web {
@@ -73,6 +74,7 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
   const std::size_t q = target.find('?');
   const std::string_view path = target.substr(0, q);
   const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
+  if (c_.params != nullptr && ParamsApi::handles(path)) return handle_params(request, respond);
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     if (path == r.path) route = &r;
@@ -176,6 +178,23 @@ void Api::post_command(const ApiRequest& request, const Respond& respond) {
     audit(request, name, 503, "refused: command inbox full or closed");
     respond(error(503, "the daemon takes no commands now (stopping, or too many pending)"));
   }
+}
+
+void Api::handle_params(const ApiRequest& request, const Respond& respond) {
+  const bool write = ParamsApi::is_write(request);
+  if (write || !c_.public_read) {
+    if (failures_.blocked(request.client, FailedAttempts::Clock::now())) {
+      if (write) audit(request, "params", 429, "refused: too many failed token attempts");
+      return respond(error(429, "too many failed token attempts: wait a minute"));
+    }
+    if (!authorized(request)) {
+      if (write) audit(request, "params", 401, "refused: missing or wrong token");
+      return respond(unauthorized());
+    }
+  }
+  c_.params->handle(request, respond,
+                    [this](const ApiRequest& r, const std::string& command, int status,
+                           const std::string& result) { audit(r, command, status, result); });
 }
 
 void Api::refused_by_transport(const ApiRequest& request, int status,

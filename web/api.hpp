@@ -21,6 +21,8 @@
 
 namespace ambd::web {
 
+class ParamsApi;
+
 struct ApiRequest {
   std::string method;  ///< "GET", "POST", ...
   std::string target;  ///< path and query, "/api/v1/events?since=3"
@@ -50,6 +52,8 @@ struct ApiContext {
   std::function<void(const nlohmann::ordered_json& fields)> audit;
   /// The server's open connections (for /metrics).
   std::function<std::size_t()> sessions;
+  /// /api/v1/params (web/params_api.hpp); null: no such routes.
+  ParamsApi* params = nullptr;
 };
 
 class Api {
@@ -73,6 +77,8 @@ class Api {
   /// Whether the request carries the token; a failure counts against its client.
   bool authorized(const ApiRequest& request);
   void post_command(const ApiRequest& request, const Respond& respond);
+  /// The token rules, then web/params_api.
+  void handle_params(const ApiRequest& request, const Respond& respond);
   void audit(const ApiRequest& request, const std::string& command, int status,
              const std::string& result) const;
 

@@ -1,6 +1,7 @@
 #include "web/status_json.hpp"
 
 #include <cstdio>
+#include <numbers>
 
 #include "control/dsp/iso14839.hpp"
 #include "daemon/records/event_log.hpp"
@@ -69,6 +70,14 @@ nlohmann::ordered_json status_json(const StatusSnapshot& s,
   };
   j["counters"] = daemon::to_json(s.counters);
   j["runout"] = {{"calibrating", l.runout_calibrating}, {"table_valid", l.runout_valid}};
+  // The live parameters in effect (params_api.hpp); an operator's theta while it holds.
+  j["params_revision"] = l.params_revision;
+  j["theta_override"] =
+      l.theta_override
+          ? nlohmann::ordered_json{{"active", true},
+                                   {"theta_deg", l.theta_override_rad * 180.0 / std::numbers::pi},
+                                   {"band_hz", {l.theta_override_low_hz, l.theta_override_high_hz}}}
+          : nlohmann::ordered_json{{"active", false}};
   j["snapshot"] = {{"time", daemon::iso8601_utc(s.published)}, {"sequence", s.sequence}};
   return j;
 }

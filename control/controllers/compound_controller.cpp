@@ -71,6 +71,7 @@ CompoundController::CompoundController(const CompoundControllerParams& params)
   if (params.modal_notch) (void)notches_[1].set_theta(params.conical_theta_rad);
   rc_delay_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_delay_s / params.dt_s));
   rc_ramp_samples_ = static_cast<std::uint64_t>(std::llround(params.rc_ramp_s / params.dt_s));
+  gain_ramp_samples_ = static_cast<std::uint64_t>(std::llround(kLiveGainRamp_s / params.dt_s));
   reset();
 }
 
@@ -197,6 +198,44 @@ bool CompoundController::set_forgetting(double forgetting) noexcept {
   return true;
 }
 
+LiveGains CompoundController::live_gains() const noexcept {
+  LiveGains g;
+  g.pid = params_.pid;
+  g.rc_gain_A_per_A = params_.rc.gain_A_per_A;
+  g.rc_forgetting = params_.rc.forgetting;
+  g.notch_eps_rad_s = params_.notch.eps_rad_s;
+  g.gcm_eps1 = params_.gcm.eps1;
+  return g;
+}
+
+bool CompoundController::set_live_gains(const LiveGains& g) noexcept {
+  // Every check before any change, so that a refusal changes nothing.
+  AdaptiveNotchParams notch = params_.notch;
+  notch.eps_rad_s = g.notch_eps_rad_s;
+  StiffnessCompensationParams gcm = params_.gcm;
+  gcm.eps1 = g.gcm_eps1;
+  RepetitiveControllerParams rc = params_.rc;
+  rc.gain_A_per_A = g.rc_gain_A_per_A;
+  rc.forgetting = g.rc_forgetting;
+  if (!pid_gains_problem(g.pid, params_.dt_s).empty() || !adaptive_notch_problem(notch).empty() ||
+      !stiffness_compensation_problem(gcm).empty() || !repetitive_controller_problem(rc).empty()) {
+    return false;
+  }
+  (void)pid_.set_gains_bumpless(g.pid);
+  for (std::size_t a = 0; a < params_.axes; ++a) (void)rcs_[a].set_forgetting(g.rc_forgetting);
+  // K_rc and eps1 scale outputs (u_rc = K_rc y, the target eps1 (k_x/k_i) x_hat): they ramp.
+  gain_ramp_from_rc_ = rcs_[0].params().gain_A_per_A;
+  gain_ramp_from_eps1_ = gcms_[0].params().eps1;
+  gain_ramp_left_ = gain_ramp_samples_;
+  for (std::size_t p = 0; p < planes(); ++p) (void)notches_[p].set_eps(g.notch_eps_rad_s);
+  params_.pid = g.pid;
+  params_.rc = rc;
+  params_.notch.eps_rad_s = g.notch_eps_rad_s;
+  params_.gcm.eps1 = g.gcm_eps1;
+  if (gain_ramp_left_ == 0) ramp_live_gains();
+  return true;
+}
+
 std::string_view CompoundController::stiffness_identification_problem(
     const StiffnessIdentificationRequest& request) const noexcept {
   if (!identifier_) return "needs the mass a bearing axis carries (design_plant.mass_kg)";
@@ -269,8 +308,24 @@ CompensationStatus CompoundController::compensation_status() const noexcept {
   return s;
 }
 
+void CompoundController::ramp_live_gains() noexcept {
+  const double w = gain_ramp_samples_ == 0 ? 0.0
+                                           : static_cast<double>(gain_ramp_left_) /
+                                                 static_cast<double>(gain_ramp_samples_);
+  const double k = params_.rc.gain_A_per_A + w * (gain_ramp_from_rc_ - params_.rc.gain_A_per_A);
+  const double e1 = params_.gcm.eps1 + w * (gain_ramp_from_eps1_ - params_.gcm.eps1);
+  for (std::size_t a = 0; a < params_.axes; ++a) {
+    (void)rcs_[a].set_gain(k);
+    (void)gcms_[a].set_eps1(e1);
+  }
+}
+
 void CompoundController::step(const Measurement& measurement, const AxisArray& position_ref_m,
                               AxisArray& current_ref_A) noexcept {
+  if (gain_ramp_left_ > 0) {
+    --gain_ramp_left_;
+    ramp_live_gains();
+  }
   const std::size_t n = params_.axes;
   const double angle = measurement.angle_rad;
   const double speed_hz = measurement.speed_hz;

@@ -78,6 +78,7 @@
 #include "control/controllers/compensation_control.hpp"
 #include "control/controllers/controller.hpp"
 #include "control/controllers/harmonic_fade.hpp"
+#include "control/controllers/live_gains.hpp"
 #include "control/controllers/notch_divergence_monitor.hpp"
 #include "control/controllers/pid.hpp"
 #include "control/controllers/pid_controller.hpp"
@@ -139,7 +140,8 @@ struct CompoundControllerParams {
 
 class CompoundController final : public Controller,
                                  public CompensationControl,
-                                 public StiffnessIdentificationControl {
+                                 public StiffnessIdentificationControl,
+                                 public LiveTunable {
  public:
   /// Throws std::invalid_argument for unusable parameters (each part's own check, and gcm
   /// without anf and rc).
@@ -181,6 +183,13 @@ class CompoundController final : public Controller,
   bool set_conical_notch_theta(double theta_rad) noexcept override;
   /// Real-time safe: the RC's forgetting factor on every axis; false if outside [0, 1).
   bool set_forgetting(double forgetting) noexcept;
+  static constexpr double kLiveGainRamp_s = 0.01;
+  [[nodiscard]] LiveGains live_gains() const noexcept override;
+  /// Real-time safe: PID (bumpless, live_gains.hpp), K_rc, a_f, eps and eps1 at once; false and
+  /// nothing changed if any part's check refuses its value. K_rc and eps1 scale outputs, so they
+  /// ramp linearly to their new values over kLiveGainRamp_s (a step in K_rc would step the
+  /// command by dK_rc y at once); params() has the new values at once.
+  bool set_live_gains(const LiveGains& gains) noexcept override;
   [[nodiscard]] CompensationStatus compensation_status() const noexcept override;
 
   [[nodiscard]] std::string_view stiffness_identification_problem(
@@ -223,6 +232,8 @@ class CompoundController final : public Controller,
   static constexpr std::size_t kMaxPlanes = kMaxAxes / 2;
   [[nodiscard]] std::size_t planes() const noexcept { return params_.axes / 2; }
   void reset_parts() noexcept;
+  // One step of the K_rc / eps1 ramp after set_live_gains (gain_ramp_left_ periods to go).
+  void ramp_live_gains() noexcept;
   void rebase_pid() noexcept;
   void finish_identification() noexcept;
   [[nodiscard]] bool identifying() const noexcept {
@@ -248,6 +259,10 @@ class CompoundController final : public Controller,
   std::uint64_t rc_delay_samples_ = 0;
   std::uint64_t rc_ramp_samples_ = 0;
   std::uint64_t rc_ramp_count_ = 0;
+  std::uint64_t gain_ramp_samples_ = 0;
+  std::uint64_t gain_ramp_left_ = 0;
+  double gain_ramp_from_rc_ = 0.0;
+  double gain_ramp_from_eps1_ = 0.0;
   bool fell_back_ = false;
   AxisArray last_command_A_{};
   AxisArray harmonic_A_{};  // the last command minus the PID's part of it

@@ -157,6 +157,15 @@ void Pid::reset() noexcept {
   saturated_ = false;
 }
 
+bool Pid::set_gains_bumpless(const PidGains& gains) noexcept {
+  const double kp_before_A_per_m = gains_.kp_A_per_m;
+  if (!set_gains(gains)) return false;
+  if (ki0_ != 0.0 || ki1_ != 0.0) {
+    integral_A_ += (kp_before_A_per_m - gains_.kp_A_per_m) * previous_error_m_;
+  }
+  return true;
+}
+
 bool Pid::set_gains(const PidGains& gains) noexcept {
   if (!pid_gains_problem(gains, ts_s_).empty()) return false;
   gains_ = gains;

@@ -41,6 +41,8 @@ struct PidGains {
   double output_limit_A = std::numeric_limits<double>::infinity();
   PidDiscretisation discretisation = PidDiscretisation::kBackwardEuler;
   DerivativeSource derivative_on = DerivativeSource::kError;
+
+  friend bool operator==(const PidGains&, const PidGains&) = default;
 };
 
 /// Why gains cannot be used with sampling period ts_s, or an empty view if they can. Never
@@ -139,6 +141,12 @@ class Pid {
   /// Invalid gains are refused (false) and the old ones kept; the sampling period is fixed at
   /// construction.
   bool set_gains(const PidGains& gains) noexcept;
+  /// set_gains() without a step in the output: the proportional part's change at the last
+  /// error, (kp - kp') e, moves into the integral, so that the new law's output at the state it
+  /// takes over equals the old one's; from the next step the new gains act on the changes of the
+  /// error. Without integral action (ti_s = 0) there is no state to take it: the output steps by
+  /// (kp' - kp) e, as with set_gains().
+  bool set_gains_bumpless(const PidGains& gains) noexcept;
 
   [[nodiscard]] const PidGains& gains() const noexcept { return gains_; }
   [[nodiscard]] double ts_s() const noexcept { return ts_s_; }

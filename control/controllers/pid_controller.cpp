@@ -72,4 +72,16 @@ bool PidController::set_gains(std::size_t axis, const PidGains& gains) noexcept 
   return pids_[axis].set_gains(gains);
 }
 
+bool PidController::set_gains_bumpless(const PidGains& gains) noexcept {
+  if (!pid_gains_problem(gains, pids_[0].ts_s()).empty()) return false;
+  for (std::size_t a = 0; a < axes_; ++a) (void)pids_[a].set_gains_bumpless(gains);
+  return true;
+}
+
+LiveGains PidController::live_gains() const noexcept {
+  LiveGains g;
+  g.pid = pids_[0].gains();
+  return g;
+}
+
 }  // namespace ambd::control

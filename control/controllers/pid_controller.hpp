@@ -7,12 +7,13 @@
 
 #include "control/controllers/controller.hpp"
 #include "control/controllers/linearisable_controller.hpp"
+#include "control/controllers/live_gains.hpp"
 #include "control/controllers/pid.hpp"
 #include "control/dsp/axes.hpp"
 
 namespace ambd::control {
 
-class PidController final : public Controller, public LinearisableController {
+class PidController final : public Controller, public LinearisableController, public LiveTunable {
  public:
   /// The same gains on every axis. Throws std::invalid_argument if axes is 0 or above kMaxAxes
   /// or the gains are invalid.
@@ -36,6 +37,15 @@ class PidController final : public Controller, public LinearisableController {
 
   /// Real-time safe gain change of one axis (see Pid::set_gains); false if refused.
   bool set_gains(std::size_t axis, const PidGains& gains) noexcept;
+  /// Real-time safe: gains on every axis at a period boundary, bumplessly (Pid::
+  /// set_gains_bumpless). False, nothing changed, if pid_gains_problem() refuses them.
+  bool set_gains_bumpless(const PidGains& gains) noexcept;
+
+  [[nodiscard]] LiveGains live_gains() const noexcept override;
+  /// The pid gains only (a plain PID has no other part).
+  bool set_live_gains(const LiveGains& gains) noexcept override {
+    return set_gains_bumpless(gains.pid);
+  }
 
   /// A constant feed-forward current per axis, added to the PID output (after its limit):
   /// the bias that carries the rotor's weight where the integral action is negligible (paper

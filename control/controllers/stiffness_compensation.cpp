@@ -46,6 +46,14 @@ bool StiffnessCompensation::set_stiffness(double k_x_N_m, double k_i_N_A) noexce
   return true;
 }
 
+bool StiffnessCompensation::set_eps1(double eps1) noexcept {
+  StiffnessCompensationParams p = params_;
+  p.eps1 = eps1;
+  if (!stiffness_compensation_problem(p).empty()) return false;
+  params_.eps1 = eps1;
+  return true;
+}
+
 double StiffnessCompensation::step(double x_hat_m, double current_A, double omega_rad_s) noexcept {
   if (!std::isfinite(x_hat_m) || !std::isfinite(current_A) || !std::isfinite(omega_rad_s)) {
     ++rejected_;

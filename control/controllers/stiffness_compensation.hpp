@@ -57,6 +57,9 @@ class StiffnessCompensation {
   /// used from the next step; the state is kept. False (nothing changed) unless both are
   /// finite and k_i is non-zero.
   bool set_stiffness(double k_x_N_m, double k_i_N_A) noexcept;
+  /// Real-time safe: a new eps1, used from the next step; the state is kept. False (nothing
+  /// changed) if stiffness_compensation_problem() refuses it.
+  bool set_eps1(double eps1) noexcept;
 
   [[nodiscard]] const StiffnessCompensationParams& params() const noexcept { return params_; }
   [[nodiscard]] double target_A() const noexcept { return target_A_; }

@@ -15,6 +15,7 @@
 #include "control/controllers/pid_controller.hpp"
 #include "control/design/decoupled_lqr_design.hpp"
 #include "daemon/config/generalized_notch_factory.hpp"
+#include "daemon/config/live_params.hpp"
 #include "daemon/config/plant_factory.hpp"
 #include "daemon/config/plant_params.hpp"
 #include "daemon/config/runout_table_json.hpp"
@@ -24,11 +25,12 @@ namespace {
 
 control::PidGains read_pid_gains(ObjectReader& r, double control_period_s) {
   control::PidGains g;
-  g.kp_A_per_m = r.number("kp_A_per_m", Range{-1e9, 1e9});
-  g.ti_s = r.number("ti_s", 0.0, Range{0.0, 1e6});
-  g.td_s = r.number("td_s", 0.0, Range{0.0, 10.0});
-  g.tf_s = r.number("tf_s", 0.0, Range{0.0, 10.0});
-  g.output_limit_A = r.number("output_limit_A", std::numeric_limits<double>::infinity(), kPositive);
+  g.kp_A_per_m = r.number("kp_A_per_m", live_param_range("pid.kp_A_per_m"));
+  g.ti_s = r.number("ti_s", 0.0, live_param_range("pid.ti_s"));
+  g.td_s = r.number("td_s", 0.0, live_param_range("pid.td_s"));
+  g.tf_s = r.number("tf_s", 0.0, live_param_range("pid.tf_s"));
+  g.output_limit_A = r.number("output_limit_A", std::numeric_limits<double>::infinity(),
+                              live_param_range("pid.output_limit_A"));
   g.discretisation =
       r.choice("discretisation", {"backward_euler", "tustin"}, "backward_euler") == "tustin"
           ? control::PidDiscretisation::kTustin
@@ -118,9 +120,11 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
 
   p.rc.dt_s = dt_s;
   if (auto rc = section.optional_object("repetitive")) {
-    p.rc.gain_A_per_A = rc->number("gain_A_per_A", p.rc.gain_A_per_A, Range{0.0, 1.0});
+    p.rc.gain_A_per_A =
+        rc->number("gain_A_per_A", p.rc.gain_A_per_A, live_param_range("repetitive.gain_A_per_A"));
     p.rc.lead_samples = rc->number("lead_samples", p.rc.lead_samples, Range{0.0, 32.0});
-    p.rc.forgetting = rc->number("forgetting", p.rc.forgetting, Range{0.0, 0.999999});
+    p.rc.forgetting =
+        rc->number("forgetting", p.rc.forgetting, live_param_range("repetitive.forgetting"));
     p.rc.q_corner_rad_s = rc->number("q_corner_rad_s", p.rc.q_corner_rad_s, kPositive);
     p.rc.q_order = static_cast<int>(rc->integer("q_order", p.rc.q_order, 0, 2));
     p.rc.g1_zero_rad_s = rc->number("g1_zero_rad_s", p.rc.g1_zero_rad_s, kNonNegative);
@@ -140,7 +144,8 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
 
   p.notch.dt_s = dt_s;
   if (auto notch = section.optional_object("notch")) {
-    p.notch.eps_rad_s = notch->number("eps_rad_s", p.notch.eps_rad_s, kNonNegative);
+    p.notch.eps_rad_s =
+        notch->number("eps_rad_s", p.notch.eps_rad_s, live_param_range("notch.eps_rad_s"));
     p.notch.theta_rad = notch->number("theta_deg", Range{-360.0, 360.0}) * kDegToRad;
     p.modal_notch = notch->choice("coordinates", {"planes", "modal"}, "planes") == "modal";
     if (p.modal_notch) {
@@ -155,7 +160,7 @@ std::unique_ptr<control::Controller> make_compound(ObjectReader& section, std::s
 
   p.gcm.dt_s = dt_s;
   if (auto gcm = section.optional_object("stiffness_compensation")) {
-    p.gcm.eps1 = gcm->number("eps1", p.gcm.eps1, kNonNegative);
+    p.gcm.eps1 = gcm->number("eps1", p.gcm.eps1, live_param_range("stiffness_compensation.eps1"));
     p.gcm_feedforward = gcm->boolean("feedforward", false);
     p.gcm.form = gcm->choice("form", {"direct", "resonant"}, "direct") == "resonant"
                      ? control::StiffnessCompensationForm::kResonant

@@ -2,6 +2,7 @@
 
 #include "control/plant/unbalance_step.hpp"
 #include "daemon/config/fault_config.hpp"
+#include "daemon/config/live_params.hpp"
 
 namespace ambd::config {
 
@@ -13,9 +14,10 @@ void read_limiter_and_sanity(ObjectReader& root, double amplifier_limit_A, doubl
                              daemon::LoopConfig& loop) {
   loop.limiter.current_limit_A = amplifier_limit_A;
   ObjectReader lim = root.object_or_empty("limiter");
-  loop.limiter.current_limit_A =
-      lim.number("current_limit_A", loop.limiter.current_limit_A, kPositive);
-  loop.limiter.slew_A_per_s = lim.number("slew_A_per_s", loop.limiter.slew_A_per_s, kPositive);
+  loop.limiter.current_limit_A = lim.number("current_limit_A", loop.limiter.current_limit_A,
+                                            live_param_range("limiter.current_limit_A"));
+  loop.limiter.slew_A_per_s = lim.number("slew_A_per_s", loop.limiter.slew_A_per_s,
+                                         live_param_range("limiter.slew_A_per_s"));
   lim.finish();
   loop.sanity.max_displacement_m = 4.0 * clearance_m;
   ObjectReader san = root.object_or_empty("sanity");

@@ -29,6 +29,7 @@ std::optional<supervisor::OperatorCommand> operator_command(const config::TimedC
     case CommandKind::kReferenceSine:
     case CommandKind::kSetNotchTheta:
     case CommandKind::kIdentifyStiffness:
+    case CommandKind::kSetParams:  // the main thread's (LiveParamService), not the loop's
       return std::nullopt;
   }
   return std::nullopt;

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "daemon/config/live_params.hpp"
+
 namespace ambd::config {
 namespace {
 
@@ -23,10 +25,11 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
   r.schema_section("command");
   TimedCommand c;
   c.t_s = r.number("t_s", config::Range{0.0, duration_s});
-  c.name = r.choice("command", {"levitate", "land", "reference", "reference_sine",
-                                "enable_compensation", "disable_compensation", "calibrate_runout",
-                                "set_notch_theta", "set_speed", "reset", "identify_stiffness"});
-  const bool operator_only = c.name == "set_speed" || c.name == "reset";
+  c.name =
+      r.choice("command", {"levitate", "land", "reference", "reference_sine", "enable_compensation",
+                           "disable_compensation", "calibrate_runout", "set_notch_theta",
+                           "set_speed", "reset", "identify_stiffness", "set_params"});
+  const bool operator_only = c.name == "set_speed" || c.name == "reset" || c.name == "set_params";
   const bool unsupervised_only = c.name == "reference" || c.name == "reference_sine" ||
                                  c.name == "set_notch_theta" || c.name == "identify_stiffness";
   if (operator_only && !supervised) {
@@ -42,6 +45,24 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
     c.speed_hz = r.number("speed_hz", config::Range{0.0, 5000.0});
   } else if (c.name == "reset") {
     c.kind = CommandKind::kReset;
+  } else if (c.name == "set_params") {
+    // The keys here; their values against the running set when the command is due.
+    c.kind = CommandKind::kSetParams;
+    c.params = r.raw("params");
+    if (!c.params.is_object() || c.params.empty()) {
+      r.fail("params", "must be an object of sections of live parameters (docs/daemon.md)");
+    }
+    for (const auto& [section, keys] : c.params.items()) {
+      if (!keys.is_object()) r.fail("params", section + ": must be an object of keys");
+      for (const auto& [name, value] : keys.items()) {
+        const std::string key = section + "." + name;
+        bool known = false;
+        for (const LiveParamSpec& spec : live_param_specs()) known = known || spec.key == key;
+        if (!known) r.fail("params", "no live parameter " + key);
+        if (!value.is_number() && !value.is_null()) r.fail("params", key + ": must be a number");
+      }
+    }
+    c.why = r.string("why", "");
   } else if (supervised && (c.name == "levitate" || c.name == "land")) {
     // The supervisor's config has the ramps.
     c.kind = c.name == "levitate" ? CommandKind::kLevitate : CommandKind::kLand;

@@ -30,6 +30,9 @@ enum class CommandKind {
   // enable/disable_compensation are operator commands there too).
   kSetSpeed,  ///< the motor's speed target speed_hz
   kReset,     ///< faulted -> idle
+  /// A live parameter change (daemon/config/live_params.hpp): params, a merge patch of the
+  /// params object, through the same validation and mailbox as PATCH /api/v1/params.
+  kSetParams,
 };
 
 struct TimedCommand {
@@ -46,6 +49,8 @@ struct TimedCommand {
   std::optional<double> conical_theta_rad;  ///< set_notch_theta, a modal notch's conical phase
   double speed_hz = 0.0;                    ///< set_speed
   control::StiffnessIdentificationRequest identification;  ///< identify_stiffness
+  nlohmann::json params;                                   ///< set_params: the patch
+  std::string why;                                         ///< set_params: the reason logged
 };
 
 /// One entry of a "commands" list (docs/scenario.md): t_s within [0, duration_s], the command

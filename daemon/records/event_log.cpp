@@ -65,6 +65,10 @@ std::string_view to_string(LoopNotice notice) noexcept {
       return "rig_write_failed";
     case LoopNotice::kOverrun:
       return "overrun";
+    case LoopNotice::kThetaOverrideEnded:
+      return "theta_override_ended";
+    case LoopNotice::kParamsRefused:
+      return "params_refused";
   }
   return "invalid";
 }

@@ -306,12 +306,17 @@ void Records::finish(const LoopStatus& status, int exit_code) {
 }
 
 bool Records::record_param_change(const nlohmann::json& change) {
-  nlohmann::ordered_json f = nlohmann::ordered_json::object();
+  return record_param_change(change, nlohmann::ordered_json::object());
+}
+
+bool Records::record_param_change(const nlohmann::json& change,
+                                  const nlohmann::ordered_json& fields) {
+  nlohmann::ordered_json f = fields;
   f["change"] = change;
   f["file"] = params_.file().filename().string();
   bool ok = true;
   try {
-    (void)params_.persist(change);
+    if (!change.empty()) (void)params_.persist(change);
   } catch (const std::exception& e) {
     report("persisting a parameter change", e);
     f["error"] = e.what();

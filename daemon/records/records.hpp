@@ -88,6 +88,9 @@ class Records {
   /// persisted atomically, then logged and fsynced. False if it could not be persisted (the
   /// reason is on stderr and in the event log).
   bool record_param_change(const nlohmann::json& change);
+  /// The same with more fields in its event-log line (who, why, the old and new values); an
+  /// empty change is logged only (nothing to persist: a theta override, the loop ending one).
+  bool record_param_change(const nlohmann::json& change, const nlohmann::ordered_json& fields);
   /// For the web API: one write attempt (client, command, result: the audit), logged as a
   /// "web_command" line; any thread.
   void record_web_command(const nlohmann::ordered_json& fields);

@@ -18,6 +18,11 @@ enum class LoopNotice : std::uint8_t {
   kRigReadFailed,     ///< the rig returned an error on read
   kRigWriteFailed,    ///< the rig returned an error on write
   kOverrun,           ///< a period's work ended after the next period's deadline
+  /// The measured speed (value [Hz]) left a theta override's band: the schedule has theta again.
+  kThetaOverrideEnded,
+  /// A live parameter set's gains were refused by the controller (value: its revision): the
+  /// validation off the RT thread should have caught it; the old gains stay.
+  kParamsRefused,
 };
 
 /// One record of the event queue. Trivially copyable, fixed size.

@@ -44,6 +44,7 @@ RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor
     : rig_(rig),
       controller_(controller),
       compensation_(dynamic_cast<control::CompensationControl*>(&controller)),
+      tunable_(dynamic_cast<control::LiveTunable*>(&controller)),
       supervisor_(supervisor),
       config_(config),
       channels_(channels),
@@ -71,6 +72,8 @@ RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor
         "rt loop: the controller's modal notch needs a theta schedule with conical phases "
         "(conical_theta_deg)");
   }
+  params_.limiter = config.limiter;
+  if (tunable_ != nullptr) params_.gains = tunable_->live_gains();
 }
 
 bool RtLoop::sample_is_bad(const RigSample& s) noexcept {
@@ -101,7 +104,10 @@ void RtLoop::run_controller(const control::Measurement& m) noexcept {
         previous_mode_ == ControllerMode::kCompensating) {
       compensation_->disable_compensation();
     }
-    if (d.mode == ControllerMode::kCompensating && d.theta_scheduled) {
+    // An operator's theta holds against the schedule while it lasts (end_theta_override_...).
+    if (d.mode == ControllerMode::kCompensating && params_.theta_override.active) {
+      (void)compensation_->set_notch_theta(params_.theta_override.theta_rad);
+    } else if (d.mode == ControllerMode::kCompensating && d.theta_scheduled) {
       (void)compensation_->set_notch_theta(d.theta_rad);
     }
     if (d.mode == ControllerMode::kCompensating && d.conical_theta_scheduled) {
@@ -243,7 +249,37 @@ void RtLoop::push_events(double now_s) noexcept {
   }
 }
 
+void RtLoop::take_params() noexcept {
+  if (channels_.params == nullptr) return;
+  LoopParams next;
+  if (!channels_.params->try_read(next)) return;
+  // The gains first: a set the controller refuses is not taken at all (its limiter included).
+  // Unchanged gains are not set again (set_live_gains re-bases the PID).
+  if (next.has_gains && tunable_ != nullptr && !(next.gains == params_.gains) &&
+      !tunable_->set_live_gains(next.gains)) {
+    notice(LoopNotice::kParamsRefused, status_.t_s, static_cast<double>(next.revision));
+    return;
+  }
+  if (next.limiter.current_limit_A > 0.0 && next.limiter.slew_A_per_s > 0.0) {
+    config_.limiter = next.limiter;
+  }
+  params_ = next;
+  status_.params_revision = next.revision;
+  status_.params_taken_s = monotonic_s();
+}
+
+void RtLoop::end_theta_override_off_band(double now_s) noexcept {
+  ThetaOverride& o = params_.theta_override;
+  if (!o.active) return;
+  const double speed_hz = sample_.measurement.speed_hz;
+  if (std::isfinite(speed_hz) && speed_hz >= o.low_hz && speed_hz <= o.high_hz) return;
+  o.active = false;
+  notice(LoopNotice::kThetaOverrideEnded, now_s, speed_hz);
+}
+
 void RtLoop::period(double now_s) noexcept {
+  // 0. A new live parameter set is taken whole, before anything of this period runs.
+  take_params();
   // 1. The rig's sample, and whether it can be trusted.
   const RigStatus read_status = rig_.read(sample_);
   const bool stale = sample_is_bad(sample_) || read_status != RigStatus::kOk;
@@ -287,6 +323,7 @@ void RtLoop::period(double now_s) noexcept {
   }
   decision_ = supervisor_.update(now_s, in);
   abort_runout_calibration_off_levitated(now_s);
+  end_theta_override_off_band(now_s);
 
   // 3. The controller as the decision says, then the limiter. A bad sample is not fed to the
   // controller: the previous command is held (slew-limited) until the supervisor decides.
@@ -357,6 +394,10 @@ void RtLoop::publish_status() noexcept {
   s.runout_valid = compensation_ != nullptr && compensation_->runout_table().valid();
   s.telemetry_dropped = channels_.telemetry.dropped();
   s.events_dropped = channels_.events.dropped();
+  s.theta_override = params_.theta_override.active;
+  s.theta_override_rad = params_.theta_override.theta_rad;
+  s.theta_override_low_hz = params_.theta_override.low_hz;
+  s.theta_override_high_hz = params_.theta_override.high_hz;
   channels_.status.write(s);
 }
 

@@ -18,17 +18,13 @@
 #include "daemon/rig/rig.hpp"
 #include "daemon/rt/event_queue.hpp"
 #include "daemon/rt/latency_histogram.hpp"
+#include "daemon/rt/loop_params.hpp"
 #include "daemon/rt/param_mailbox.hpp"
 #include "daemon/rt/rt_setup.hpp"
 #include "daemon/rt/spsc_ring.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::daemon {
-
-struct LimiterConfig {
-  double current_limit_A = 4.0;  ///< |current ref| <= this, per axis; > 0
-  double slew_A_per_s = 4.0e4;   ///< |change| <= this * period; > 0
-};
 
 struct SanityConfig {
   /// A sensed displacement beyond this is out of the sensor's range: the sample is bad.
@@ -107,6 +103,14 @@ struct LoopStatus {
   bool runout_valid = false;        ///< the controller has a table (calibrated or loaded)
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t events_dropped = 0;
+  // The live parameters (loop_params.hpp).
+  std::uint64_t params_revision = 0;  ///< the set in effect
+  /// CLOCK_MONOTONIC [s] when the loop took that set (0: the start's), for the hand-over's time.
+  double params_taken_s = 0.0;
+  bool theta_override = false;  ///< an operator's theta holds against the schedule
+  double theta_override_rad = 0.0;
+  double theta_override_low_hz = 0.0;
+  double theta_override_high_hz = 0.0;
 };
 using StatusBox = ParamMailbox<LoopStatus>;
 /// A finished calibration's table, RT -> non-RT (announced by LoopEvent::kRunoutCalibrated),
@@ -119,6 +123,8 @@ struct LoopChannels {
   TelemetryRing& telemetry;
   StatusBox& status;
   RunoutBox* runout = nullptr;  ///< null: a finished table is not published
+  /// Live parameter sets into the loop, taken at a period's start; null: none come.
+  LoopParamsBox* params = nullptr;
 };
 
 class RtLoop {
@@ -170,10 +176,15 @@ class RtLoop {
   void abort_runout_calibration_off_levitated(double now_s) noexcept;
   void push_runout_event(LoopEvent::Kind kind, double now_s, double value) noexcept;
   void open_coils() noexcept;
+  /// A new live parameter set from the box, if one came: limiter, gains, theta override.
+  void take_params() noexcept;
+  /// Ends a theta override whose speed band the measured speed has left.
+  void end_theta_override_off_band(double now_s) noexcept;
 
   Rig& rig_;
   control::Controller& controller_;
   control::CompensationControl* compensation_;  // null for a plain PID
+  control::LiveTunable* tunable_;               // null: the controller takes no live gains
   supervisor::Supervisor& supervisor_;
   LoopConfig config_;
   LoopChannels channels_;
@@ -193,6 +204,7 @@ class RtLoop {
   std::array<bool, control::kMaxAxes> saturated_{};
   std::uint32_t overrun_streak_ = 0;
   double runout_end_s_ = -1.0;  // a calibration's end on the loop clock; < 0: none running
+  LoopParams params_{};         // the live set last taken (revision 0: the config's)
 
   LatencyHistogram latency_{};
   LatencyHistogram compute_{};

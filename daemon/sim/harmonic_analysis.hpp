@@ -8,35 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "control/design/harmonic_stability.hpp"
+#include "daemon/config/plane_harmonic_model.hpp"
 #include "daemon/sim/scenario.hpp"
 
 namespace ambd::daemon {
 
-/// One rotor mode of a two-plane rotor (control/design/modal_reduction.hpp): its channel at each
-/// speed (the gyroscopic coupling makes it depend on the speed) and the compound controller's
-/// design as the mode sees it (its notch phase, G_cm's bearing mix).
-struct HarmonicMode {
-  std::string name;        ///< "translational", "conical"
-  std::string key_prefix;  ///< of its keys in the schedule file: "" or "conical_"
-  control::HarmonicDesign design;
-  control::PlantAtSpeed plant_at;
-};
-
-/// The plane model of a scenario. One bearing plane (2 axes): its plant's first axis sampled at
-/// the control rate (the plane must be isotropic and decoupled) and its compound controller's
-/// design with the scenario's computation delay; modes empty. Two planes (4 axes): the
-/// translational and the conical mode (plant and design are the translational mode's, at rest).
-struct HarmonicModel {
-  std::string scenario;
-  control::SampledAxisPlant plant;
-  control::HarmonicDesign design;
-  std::vector<HarmonicMode> modes;
-  [[nodiscard]] bool modal() const noexcept { return !modes.empty(); }
-};
-
-/// Throws config::ConfigError if the plant has no linearisation, is coupled or anisotropic (one
-/// plane), is not mirror-symmetric or its linearisation not affine in the speed (two planes), or
-/// the controller is not a compound controller (with modal_notch on two planes).
+/// The scenario's plane model (plane_harmonic_model.hpp). Throws config::ConfigError.
 [[nodiscard]] HarmonicModel harmonic_model(const sim::Scenario& scenario);
 
 /// (31)/(32) in both readings, the N1 range, and at each speed (36), (41) and the eigenvalues at

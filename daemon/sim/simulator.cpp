@@ -202,6 +202,7 @@ SimulationResult run_scenario(Scenario& s) {
           break;
         case config::CommandKind::kSetSpeed:  // the loader only accepts these with a supervisor
         case config::CommandKind::kReset:
+        case config::CommandKind::kSetParams:
           break;
       }
       res.events.push_back(std::move(e));

@@ -6,9 +6,12 @@
 #include <memory>
 
 #include "control/controllers/compensation_control.hpp"
+#include "daemon/config/live_param_validation.hpp"
+#include "daemon/config/live_params.hpp"
 #include "daemon/config/operator_script.hpp"
 #include "daemon/config/runout_table_json.hpp"
 #include "daemon/records/event_log.hpp"
+#include "daemon/records/live_param_service.hpp"
 #include "daemon/rig/fault_injector.hpp"
 #include "daemon/rig/fault_rig.hpp"
 #include "daemon/rig/sim_rig.hpp"
@@ -58,6 +61,7 @@ Event event_of(const daemon::LoopEvent& e) {
     case daemon::LoopEvent::Kind::kNotice:
       out.type = std::string(daemon::to_string(e.notice));
       if (e.notice == daemon::LoopNotice::kOverrun) out.detail["late_s"] = e.value;
+      if (e.notice == daemon::LoopNotice::kThetaOverrideEnded) out.detail["speed_hz"] = e.value;
       break;
     case daemon::LoopEvent::Kind::kRunoutCalibrated:
     case daemon::LoopEvent::Kind::kRunoutCalibrationUnsettled:
@@ -120,11 +124,22 @@ SimulationResult run_supervised(Scenario& s) {
   auto telemetry = std::make_unique<daemon::TelemetryRing>();
   auto status_box = std::make_unique<daemon::StatusBox>();
   auto runout_box = std::make_unique<daemon::RunoutBox>();
+  auto params_box = std::make_unique<daemon::LoopParamsBox>();
   daemon::LoopConfig loop_config = setup.loop;
   loop_config.rate_hz = s.control_rate_hz;
-  daemon::RtLoop loop(
-      faulty_rig, controller, supervisor, loop_config,
-      daemon::LoopChannels{*commands, *events, *telemetry, *status_box, runout_box.get()});
+  daemon::RtLoop loop(faulty_rig, controller, supervisor, loop_config,
+                      daemon::LoopChannels{*commands, *events, *telemetry, *status_box,
+                                           runout_box.get(), params_box.get()});
+  // set_params: the daemon's path (validation over the schedule, the mailbox), no persistence.
+  const config::LiveParamValidator validator(plant, controller, s.computation_delay_samples, Ts,
+                                             supervisor.schedule());
+  daemon::LiveParamService params(config::live_params_of(controller, loop_config.limiter, Ts),
+                                  validator, *params_box, {});
+  std::uint64_t params_revision_seen = 0;
+  // The largest command step of each of the last 0.1 s of periods, for the hand-over's check.
+  std::vector<double> recent_steps(static_cast<std::size_t>(std::max(1L, std::lround(0.1 / Ts))),
+                                   0.0);
+  std::size_t recent_next = 0;
 
   // Signals: the sample the loop saw, the command it wrote, then the plant's truth signals.
   for (const auto& a : plant.axis_names()) res.signal_names.push_back(a);
@@ -164,7 +179,7 @@ SimulationResult run_supervised(Scenario& s) {
   long hold_periods = 0;
   double stall_late_s = 0.0;
   bool was_stalled = false;
-  std::array<int, 5> notice_events{};
+  std::array<int, 7> notice_events{};
   std::vector<std::string> zone_names{"A", "B", "C", "D"};
 
   auto step_held = [&] {
@@ -181,7 +196,13 @@ SimulationResult run_supervised(Scenario& s) {
     while (next_command < s.commands.size() && s.commands[next_command].t_s <= t + 0.5 * Ts) {
       const config::TimedCommand& c = s.commands[next_command++];
       Event e{t, "command", {{"command", c.name}}};
-      if (const auto command = daemon::operator_command(c, next_id)) {
+      if (c.kind == config::CommandKind::kSetParams) {
+        const daemon::ParamAnswer a =
+            params.change({c.params, "scenario", c.why, false},
+                          loop.last_sample().measurement.speed_hz, loop.last_command().coils_on);
+        e.detail["status"] = a.status;
+        e.detail["answer"] = nlohmann::json::parse(a.body.dump());
+      } else if (const auto command = daemon::operator_command(c, next_id)) {
         if (c.kind == config::CommandKind::kSetSpeed) e.detail["speed_hz"] = c.speed_hz;
         if (c.kind == config::CommandKind::kCalibrateRunout) e.detail["duration_s"] = c.duration_s;
         e.detail["id"] = next_id++;
@@ -285,6 +306,18 @@ SimulationResult run_supervised(Scenario& s) {
         step = std::max(step, std::abs(cmd.current_ref_A[a] - previous_command[a]));
       }
       sum.max_command_step_A = std::max(sum.max_command_step_A, step);
+      // A live parameter set taken this period: its step against the loop's own steps.
+      if (loop.counters().params_revision != params_revision_seen) {
+        params_revision_seen = loop.counters().params_revision;
+        res.events.push_back(
+            {t,
+             "params_taken",
+             {{"revision", params_revision_seen},
+              {"command_step_A", step},
+              {"max_step_before_A", *std::max_element(recent_steps.begin(), recent_steps.end())}}});
+      }
+      recent_steps[recent_next] = step;
+      recent_next = (recent_next + 1) % recent_steps.size();
       if (d.state == State::kFallback && previous_state == State::kCompensating &&
           !sum.handover_step_A) {
         sum.handover_step_A = step;
