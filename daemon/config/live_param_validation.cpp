@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <numbers>
 
 #include "control/controllers/compound_controller.hpp"
@@ -97,8 +98,17 @@ ParamValidation LiveParamValidator::validate(const LiveParams& proposed, double 
   const bool present_checked =
       std::isfinite(speed_hz) && speed_hz >= min_speed_hz_ &&
       (schedule_.empty() || schedule_.covers(speed_hz) || proposed.theta_override_deg.has_value());
-  if (present_checked) v.checks.push_back({speed_hz, true, check_at(proposed, speed_hz, true)});
-  for (double f : speeds_) v.checks.push_back({f, false, check_at(proposed, f, false)});
+  if (present_checked) v.checks.push_back({speed_hz, true, {}});
+  for (double f : speeds_) v.checks.push_back({f, false, {}});
+  // The speeds are independent eigenvalue problems (about 20 ms each): one thread each, so the
+  // whole check takes what the machine's cores allow rather than their sum.
+  std::vector<std::future<control::GainChangeVerdict>> verdicts;
+  for (const ParamCheck& c : v.checks) {
+    verdicts.push_back(std::async(std::launch::async, [this, &proposed, c] {
+      return check_at(proposed, c.speed_hz, c.present);
+    }));
+  }
+  for (std::size_t i = 0; i < v.checks.size(); ++i) v.checks[i].verdict = verdicts[i].get();
 
   std::optional<std::size_t> least;  // the accepted check with the least (36) margin
   double stable_lo = 0.0;

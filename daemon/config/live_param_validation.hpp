@@ -45,6 +45,7 @@ class LiveParamValidator {
                      int delay_samples, double ts_s, const supervisor::ThetaSchedule& schedule,
                      std::size_t speeds = 10);
 
+  /// Each speed on a thread of its own (they are independent); thread-safe.
   [[nodiscard]] ParamValidation validate(const LiveParams& proposed, double speed_hz) const;
   /// The speeds over the schedule every change is checked at.
   [[nodiscard]] const std::vector<double>& scheduled_speeds_hz() const noexcept { return speeds_; }

@@ -46,7 +46,12 @@ void BM_ValidateOverTheSchedule(benchmark::State& state) {
   }
   state.counters["speeds"] = static_cast<double>(checks);
 }
-BENCHMARK(BM_ValidateOverTheSchedule)->Unit(benchmark::kMillisecond)->Iterations(10);
+// Process CPU time: the speeds run on threads of their own (live_param_validation.cpp).
+BENCHMARK(BM_ValidateOverTheSchedule)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(10)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_AcceptedChangeToInEffect(benchmark::State& state) {
   daemon::DaemonConfig cfg = compound_config();
