@@ -10,6 +10,7 @@
 #include "web/captures_api.hpp"
 #include "web/event_lines.hpp"
 #include "web/static_files.hpp"
+#include "web/params_api.hpp"
 #include "web/status_json.hpp"
 #include "web/supervisor_json.hpp"
 
@@ -60,6 +61,7 @@ void Api::handle(const ApiRequest& request, const Respond& respond_to_client) {
   const std::size_t q = target.find('?');
   const std::string_view path = target.substr(0, q);
   const std::string_view query = q == std::string_view::npos ? "" : target.substr(q + 1);
+  if (c_.params != nullptr && ParamsApi::handles(path)) return handle_params(request, respond);
   const Route* route = nullptr;
   for (const Route& r : kRoutes) {
     const std::string_view p = r.path;
@@ -174,6 +176,23 @@ void Api::post_command(const ApiRequest& request, const Respond& respond) {
     audit(request, name, 503, "refused: command inbox full or closed");
     respond(error(503, "the daemon takes no commands now (stopping, or too many pending)"));
   }
+}
+
+void Api::handle_params(const ApiRequest& request, const Respond& respond) {
+  const bool write = ParamsApi::is_write(request);
+  if (write || !c_.public_read) {
+    if (failures_.blocked(request.client, FailedAttempts::Clock::now())) {
+      if (write) audit(request, "params", 429, "refused: too many failed token attempts");
+      return respond(error(429, "too many failed token attempts: wait a minute"));
+    }
+    if (!authorized(request)) {
+      if (write) audit(request, "params", 401, "refused: missing or wrong token");
+      return respond(unauthorized());
+    }
+  }
+  c_.params->handle(request, respond,
+                    [this](const ApiRequest& r, const std::string& command, int status,
+                           const std::string& result) { audit(r, command, status, result); });
 }
 
 void Api::refused_by_transport(const ApiRequest& request, int status,

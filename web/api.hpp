@@ -24,6 +24,8 @@
 
 namespace ambd::web {
 
+class ParamsApi;
+
 struct ApiRequest {
   std::string method;  ///< "GET", "POST", ...
   std::string target;  ///< path and query, "/api/v1/events?since=3"
@@ -61,6 +63,8 @@ struct ApiContext {
   std::filesystem::path ui_dir{};
   /// For GET /api/v1/supervisor.
   std::vector<supervisor::SchedulePoint> theta_schedule{};
+  /// /api/v1/params (web/params_api.hpp); null: no such routes.
+  ParamsApi* params = nullptr;
 };
 using Defer = std::function<void(std::function<void()>)>;
 
@@ -87,6 +91,8 @@ class Api {
   /// Whether the request carries the token; a failure counts against its client.
   bool authorized(const ApiRequest& request);
   void post_command(const ApiRequest& request, const Respond& respond);
+  /// The token rules, then web/params_api.
+  void handle_params(const ApiRequest& request, const Respond& respond);
   void audit(const ApiRequest& request, const std::string& command, int status,
              const std::string& result) const;
 

@@ -67,6 +67,10 @@ std::string_view to_string(LoopNotice notice) noexcept {
       return "overrun";
     case LoopNotice::kClockFailed:
       return "clock_failed";
+    case LoopNotice::kThetaOverrideEnded:
+      return "theta_override_ended";
+    case LoopNotice::kParamsRefused:
+      return "params_refused";
   }
   return "invalid";
 }

@@ -19,9 +19,14 @@ enum class LoopNotice : std::uint8_t {
   kRigWriteFailed,    ///< the rig returned an error on write
   kOverrun,           ///< a period's work ended after the next period's deadline
   kClockFailed,       ///< clock_nanosleep failed (not EINTR): the period ran without its wait
+  /// The measured speed (value [Hz]) left a theta override's band: the schedule has theta again.
+  kThetaOverrideEnded,
+  /// A live parameter set's gains were refused by the controller (value: its revision): the
+  /// validation off the RT thread should have caught it; the old gains stay.
+  kParamsRefused,
 };
-inline constexpr std::size_t kLoopNoticeKinds = 6;
-static_assert(static_cast<std::size_t>(LoopNotice::kClockFailed) + 1 == kLoopNoticeKinds);
+inline constexpr std::size_t kLoopNoticeKinds = 8;
+static_assert(static_cast<std::size_t>(LoopNotice::kParamsRefused) + 1 == kLoopNoticeKinds);
 
 /// One record of the event queue. Trivially copyable, fixed size.
 struct LoopEvent {

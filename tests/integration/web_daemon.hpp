@@ -102,11 +102,12 @@ class Process {
 // The daemon in the background, its output in a file; SIGTERM (land, exit 0) at the end.
 class Daemon {
  public:
-  Daemon(const fs::path& dir, const std::string& config)
+  /// extra_args: more of `ambd run`'s options ("--script FILE").
+  Daemon(const fs::path& dir, const std::string& config, const std::string& extra_args = "")
       : dir_(dir),
         process_(std::string(AMBD_BINARY) + " run --config " + config +
                      " --web-port 0 --duration-s 60 --log-dir " + (dir / "log").string() +
-                     " --state-dir " + (dir / "state").string(),
+                     " --state-dir " + (dir / "state").string() + " " + extra_args,
                  dir / "out.txt") {
     for (int i = 0; i < 200 && port_ == 0; ++i) {
       std::this_thread::sleep_for(50ms);
@@ -133,8 +134,10 @@ class Daemon {
   int port_ = 0;
 };
 
-inline std::string config_with_web(const fs::path& dir, const nlohmann::json& web) {
-  nlohmann::json cfg = ambd::test::read_shipped_json("config/ambd.json");
+/// base: the shipped config the web section goes into.
+inline std::string config_with_web(const fs::path& dir, const nlohmann::json& web,
+                                   const std::string& base = "config/ambd.json") {
+  nlohmann::json cfg = ambd::test::read_shipped_json(base);
   cfg["web"] = web;
   const fs::path p = dir / "ambd.json";
   ambd::test::write_json_file(p, cfg);
