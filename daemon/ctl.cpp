@@ -147,8 +147,9 @@ int run_ctl(const CtlOptions& o) {
     target = "/metrics";
   } else if (verb == "events" && (need(1) || need(2))) {
     target = "/api/v1/events?since=" + (need(2) ? url_word(w[1]) : std::to_string(o.since));
+    if (need(2) && o.since > 0) return usage("events: N or --since N, not both");
     if (o.follow) {
-      if (need(2)) return usage("events: N or --since N, not both");
+      if (need(2)) return usage("events --follow: --since N, not N");
       return follow_events(o, read_token(token_path(o)));
     }
   } else if (verb == "captures" && (need(1) || need(2))) {

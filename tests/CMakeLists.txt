@@ -103,4 +103,5 @@ $<TARGET_FILE:ambd_dsp>)
 ")
 add_test(NAME fuzz COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzz.sh ${PROJECT_SOURCE_DIR}
                            ${CMAKE_BINARY_DIR}/fuzz ${AMBD_CLANGXX} ${AMBD_FUZZ_SECONDS})
-set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900)
+# Its clang build and the fuzzers take both cores: nothing else runs beside it (PROCESSORS).
+set_tests_properties(fuzz PROPERTIES LABELS fuzz TIMEOUT 900 PROCESSORS 2)

@@ -118,7 +118,7 @@ void ring_response(const CaptureSource& source, const std::vector<std::string>& 
     format();
   };
   if (!source.ring->post(*seconds, std::move(on_window))) {
-    respond(error(503, "too many capture requests waiting: try again"));
+    respond(error(503, "the daemon is stopping, or 4 capture requests wait already: try again"));
   }
 }
 

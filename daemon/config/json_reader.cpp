@@ -168,12 +168,9 @@ std::string JsonSource::where(const std::string& pointer) const {
 JsonSource parse_json(std::string_view text, std::string name) {
   JsonSource src;
   src.name = std::move(name);
-  try {
-    src.root = nlohmann::json::parse(text.begin(), text.end(), nullptr, true,
-                                     /*ignore_comments=*/false);
-  } catch (const nlohmann::json::parse_error& e) {
-    // byte is the 1-based offset where parsing stopped: turn it into line and column.
-    const std::size_t byte = e.byte == 0 ? 0 : std::min<std::size_t>(e.byte - 1, text.size());
+  // "name:line:column: invalid JSON: why", at the 0-based byte offset.
+  auto fail_at = [&](std::size_t byte, std::string why) {
+    byte = std::min(byte, text.size());
     int line = 1;
     std::size_t line_start = 0;
     for (std::size_t i = 0; i < byte; ++i) {
@@ -182,10 +179,25 @@ JsonSource parse_json(std::string_view text, std::string name) {
         line_start = i + 1;
       }
     }
+    throw ConfigError(src.name + ":" + std::to_string(line) + ":" +
+                      std::to_string(byte - line_start + 1) + ": invalid JSON: " + why);
+  };
+  try {
+    src.root = nlohmann::json::parse(text.begin(), text.end(), nullptr, true,
+                                     /*ignore_comments=*/false);
+  } catch (const nlohmann::json::parse_error& e) {
+    // byte is the 1-based offset where parsing stopped.
     std::string msg = e.what();
     if (auto pos = msg.find("syntax error"); pos != std::string::npos) msg = msg.substr(pos);
-    throw ConfigError(src.name + ":" + std::to_string(line) + ":" +
-                      std::to_string(byte - line_start + 1) + ": invalid JSON: " + msg);
+    fail_at(e.byte == 0 ? 0 : e.byte - 1, msg);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond a double ("1e400"): nlohmann names the number, not where it is.
+    std::string msg = e.what();
+    if (auto pos = msg.find("number overflow"); pos != std::string::npos) msg = msg.substr(pos);
+    const std::size_t quote = msg.find('\'');
+    const std::string number =
+        quote == std::string::npos ? "" : msg.substr(quote + 1, msg.rfind('\'') - quote - 1);
+    fail_at(number.empty() ? 0 : text.find(number), msg + " (beyond a double)");
   }
   src.line_of_pointer = index_lines(text);
   return src;

@@ -19,6 +19,14 @@ TEST(JsonReader, SyntaxErrorNamesLineAndColumn) {
   EXPECT_NE(msg.find("t.json:3:"), std::string::npos) << msg;
 }
 
+// A number beyond a double is bad input like any other (the command fuzzer found it thrown
+// as nlohmann's out_of_range, past every ConfigError handler).
+TEST(JsonReader, ANumberBeyondADoubleNamesLineAndColumn) {
+  const std::string msg = error_of([] { parse_json("{\n  \"speed_hz\": 1333e333\n}", "t.json"); });
+  EXPECT_NE(msg.find("t.json:2:15: invalid JSON: number overflow"), std::string::npos) << msg;
+  EXPECT_NE(error_of([] { parse_json("[-1e400", "b"); }).find("b:1:2:"), std::string::npos);
+}
+
 TEST(JsonReader, UnknownKeyNamesKeyAndLine) {
   const auto src = parse_json("{\n  \"a\": 1,\n  \"speed\": {\n    \"hzz\": 3\n  }\n}\n", "t.json");
   ObjectReader root(src, src.root, "");
