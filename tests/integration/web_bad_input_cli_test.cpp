@@ -180,6 +180,8 @@ TEST(WebBadInputCli, EveryBadInputIsAnsweredAndChangesNothing) {
       {"out of range", req("POST", cmd, R"({"command": "set_speed", "speed_hz": 1e9})", token),
        400},
       {"a time", req("POST", cmd, R"({"command": "levitate", "t_s": 5})", token), 400},
+      {"a number beyond a double",
+       req("POST", cmd, R"({"command": "set_speed", "speed_hz": 1e400})", token), 400},
       {"not UTF-8", req("POST", cmd, "{\"command\": \"land\", \"\xff\": 1}", token), 400},
       {"deep nesting", req("POST", cmd, std::string(5000, '[') + std::string(5000, ']'), token),
        400},
