@@ -135,9 +135,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (answers != 1) std::abort();
   static const std::set<int> kDocumented{200, 202, 400, 401, 404, 405, 409, 429, 503, 504};
   if (kDocumented.count(answer.status) == 0) std::abort();
-  // (An error may echo the path it was asked for: only a secret it was not given counts.)
+  // (An error may echo the path or a key it was given: only a secret it was not given counts.)
   if (answer.body.find(kSecret) != std::string::npos &&
-      request.target.find(kSecret) == std::string::npos) {
+      request.target.find(kSecret) == std::string::npos &&
+      request.body.find(kSecret) == std::string::npos) {
     std::abort();
   }
   if (answer.content_type == "application/json") {
