@@ -35,7 +35,9 @@ namespace fs = std::filesystem;
 using namespace ambd;
 
 constexpr const char* kToken = "0123456789abcdef0123456789abcdef";
-constexpr const char* kSecret = "the secret outside the capture folder";
+// Capitals only: no JSON escape of the target's bytes (\t, \n, \u001f: lower case) can make
+// it up in an echo.
+constexpr const char* kSecret = "QSECRETOUTSIDETHECAPTUREFOLDERQ";
 
 struct Rig {
   fs::path dir = fs::temp_directory_path() / ("ambd_fuzz_api_" + std::to_string(getpid()));
