@@ -35,7 +35,9 @@ namespace fs = std::filesystem;
 using namespace ambd;
 
 constexpr const char* kToken = "0123456789abcdef0123456789abcdef";
-constexpr const char* kSecret = "the secret outside the capture folder";
+// Capitals only: no JSON escape of the target's bytes (\t, \n, \u001f: lower case) can make
+// it up in an echo.
+constexpr const char* kSecret = "QSECRETOUTSIDETHECAPTUREFOLDERQ";
 
 struct Rig {
   fs::path dir = fs::temp_directory_path() / ("ambd_fuzz_api_" + std::to_string(getpid()));
@@ -135,9 +137,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (answers != 1) std::abort();
   static const std::set<int> kDocumented{200, 202, 400, 401, 404, 405, 409, 429, 503, 504};
   if (kDocumented.count(answer.status) == 0) std::abort();
-  // (An error may echo the path it was asked for: only a secret it was not given counts.)
+  // (An error may echo the path or a key it was given: only a secret it was not given counts.)
   if (answer.body.find(kSecret) != std::string::npos &&
-      request.target.find(kSecret) == std::string::npos) {
+      request.target.find(kSecret) == std::string::npos &&
+      request.body.find(kSecret) == std::string::npos) {
     std::abort();
   }
   if (answer.content_type == "application/json") {
