@@ -121,6 +121,7 @@ int follow_events(const CtlOptions& o, const std::string& token) {
     }
   }
   return 0;
+}
 
 // "repetitive.gain_A_per_A=0.008" ... as a merge patch {"repetitive": {"gain_A_per_A": 0.008}}
 // ("null" for a null); empty with why set if a word is not KEY=VALUE.

@@ -119,6 +119,16 @@ std::string metrics_text(const StatusSnapshot& s, const std::vector<std::string>
          static_cast<double>(l.telemetry_dropped));
   metric(out, "ambd_events_dropped_total", "counter", "Loop events dropped (queue full)",
          static_cast<double>(l.events_dropped));
+  metric(out, "ambd_supervisor_events_dropped_total", "counter",
+         "Supervisor events beyond its per-period list",
+         static_cast<double>(l.supervisor_events_dropped));
+  metric(out, "ambd_notices_coalesced_total", "counter",
+         "Loop notices folded into a later one of their kind",
+         static_cast<double>(l.notices_coalesced));
+  metric(out, "ambd_clock_errors_total", "counter", "clock_nanosleep failures (not EINTR)",
+         static_cast<double>(l.clock_errors));
+  metric(out, "ambd_rig_deactivated", "gauge", "The rig has shut itself off (1), latched",
+         l.rig_deactivated ? 1.0 : 0.0);
   metric(out, "ambd_runout_table_valid", "gauge", "1 if the controller has a runout table",
          l.runout_valid ? 1.0 : 0.0);
 

@@ -19,6 +19,7 @@
 
 namespace {
 
+using namespace ambd::test;
 using namespace ambd::test::web;
 using nlohmann::json;
 
