@@ -136,18 +136,13 @@ TEST(StaticTarget, MapsOnlyTheIndexAndAssets) {
 TEST_F(StaticRoot, OverHttpTheSameRules) {
   ambd::web::CommandInbox inbox;
   ambd::web::StatusBoard board(1000.0);
-  ambd::web::Api api(ambd::web::ApiContext{inbox,
-                                           board,
-                                           base_ / "events.jsonl",
-                                           {"x", "y"},
-                                           "0123456789abcdef0123",
-                                           true,
-                                           std::chrono::milliseconds(100),
-                                           {},
-                                           {},
-                                           {},
-                                           root_,
-                                           {}});
+  ambd::web::Api api(ambd::web::ApiContext{.inbox = inbox,
+                                           .status = board,
+                                           .event_log = base_ / "events.jsonl",
+                                           .axis_names = {"x", "y"},
+                                           .token = "0123456789abcdef0123",
+                                           .command_timeout = std::chrono::milliseconds(100),
+                                           .ui_dir = root_});
   ambd::web::WebServer server("127.0.0.1", 0, ambd::web::ServerLimits{}, api);
   server.start();
   auto get_http = [&](const std::string& target) {
@@ -169,7 +164,8 @@ TEST_F(StaticRoot, OverHttpTheSameRules) {
   EXPECT_EQ(supervisor.status, 200);
   const auto j = nlohmann::json::parse(supervisor.body);
   EXPECT_EQ(j.at("states").at(0), "idle");
-  EXPECT_EQ(j.at("transitions").at(0).at("to"), "levitating");
+  EXPECT_EQ(j.at("transitions").at(1).at("event"), "levitate");  // after rig_deactivated
+  EXPECT_EQ(j.at("transitions").at(1).at("to"), "levitating");
   server.stop();
 }
 

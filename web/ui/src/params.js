@@ -80,7 +80,12 @@ export class ParamEditors {
     const apply = el('button', { class: 'small', text: 'Apply', disabled: true });
     const read = () => (s.type === 'boolean' ? input.checked : s.type === 'number' ? Number(input.value) : input.value);
     let timer = 0;
+    let checking;  // the value the dry run is for
     const edited = () => {
+      // 'change' follows 'input' when the focus leaves (a click on Apply): the same value,
+      // already checked; checking it again would disable the button under the click.
+      if (read() === checking) return;
+      checking = read();
       clearTimeout(timer);
       apply.disabled = true;
       dry.textContent = 'checking...';
@@ -89,7 +94,10 @@ export class ParamEditors {
     };
     input.addEventListener('input', edited);
     input.addEventListener('change', edited);
-    apply.addEventListener('click', () => this.apply(s, read(), answer, apply));
+    apply.addEventListener('click', () => {
+      checking = undefined;  // the next edit is checked, whatever its value
+      this.apply(s, read(), answer, apply);
+    });
     const range = s.type === 'number' ? `${s.min ?? ''}..${s.max ?? ''}` : '';
     const row = el('div', { class: 'param', 'data-key': s.key, title: s.doc ?? '' },
       el('label', { text: name }), input, el('span', { class: 'unit', text: s.unit ?? '' }), apply,
