@@ -15,6 +15,7 @@ find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
 # Boost.Beast / Asio (header-only): the web server (web/).
 find_package(Boost 1.74 REQUIRED)
+find_package(OpenSSL 3 REQUIRED)  # web/: TLS (Beast ssl_stream)
 # sd_notify(3): READY/STATUS/WATCHDOG/STOPPING to systemd (daemon/systemd_notify.cpp).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
@@ -82,7 +83,8 @@ add_dependencies(ambd_sim ambd_build_version)
 
 # web/: the operator's HTTP API, on its own threads; reaches the RT loop only through the
 # channels (its command inbox, the status board), never the loop object.
-ambd_room(ambd_web DIRS web PUBLIC ambd_records Boost::headers Threads::Threads)
+ambd_room(ambd_web DIRS web PUBLIC ambd_records Boost::headers Threads::Threads OpenSSL::SSL
+          OpenSSL::Crypto)
 
 # daemon/: the process (run, systemd); main.cpp is the executable.
 ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim ambd_web PRIVATE PkgConfig::LIBSYSTEMD)

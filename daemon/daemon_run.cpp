@@ -31,6 +31,7 @@
 #include "web/command_inbox.hpp"
 #include "web/command_request.hpp"
 #include "web/status_board.hpp"
+#include "web/telemetry_thread.hpp"
 #include "web/web_server.hpp"
 
 namespace ambd::daemon {
@@ -115,12 +116,13 @@ std::unique_ptr<web::WebServer> make_web_server(const WebConfig& cfg, const std:
                                                 std::unique_ptr<web::Api>& api,
                                                 web::ApiContext context) {
   const bool loopback = web::is_loopback_address(cfg.address);
-  if (!loopback && !cfg.allow_plain_http) {
+  const bool tls = !cfg.tls_cert_file.empty();
+  if (!loopback && !tls && !cfg.allow_plain_http) {
     throw config::ConfigError(file + ": web.address " + cfg.address +
-                              " is not loopback: plain HTTP there needs web.allow_plain_http: "
-                              "true (TLS comes later)");
+                              " is not loopback: without web.tls (cert_file, key_file) that "
+                              "needs web.allow_plain_http: true");
   }
-  if (!loopback) {
+  if (!loopback && !tls) {
     log(kWarning, "web: plain HTTP on " + cfg.address +
                       ": the token and every answer cross "
                       "the network unencrypted");
@@ -139,9 +141,11 @@ std::unique_ptr<web::WebServer> make_web_server(const WebConfig& cfg, const std:
   web::ServerLimits limits;
   limits.read_timeout_s = cfg.read_timeout_s;
   try {
-    auto server = std::make_unique<web::WebServer>(cfg.address, cfg.port, limits, *api);
+    auto server = std::make_unique<web::WebServer>(
+        cfg.address, cfg.port, limits, *api,
+        web::ServerSecurity{cfg.allowed_origins, cfg.tls_cert_file, cfg.tls_key_file});
     log(kInfo,
-        "web: listening on http://" +
+        std::string("web: listening on ") + (tls ? "https" : "http") + "://" +
             (cfg.address.find(':') != std::string::npos ? "[" + cfg.address + "]" : cfg.address) +
             ":" + std::to_string(server->port()) + (public_read ? "" : " (reads need the token)"));
     return server;
@@ -221,6 +225,8 @@ int run_daemon(const RunOptions& options) {
   auto commands = std::make_unique<CommandQueue>();
   auto events = std::make_unique<EventQueue>();
   auto telemetry = std::make_unique<TelemetryRing>();
+  // Every record again, for the stream's telemetry thread (it drops and counts when full).
+  auto fanout = std::make_unique<web::TelemetryFanout>();
   auto status_box = std::make_unique<StatusBox>();
   auto runout_box = std::make_unique<RunoutBox>();
   // The web server's side of the channels: its sessions post to the inbox, which this thread
@@ -248,7 +254,21 @@ int run_daemon(const RunOptions& options) {
               return web::read_command_request(body, plant, compensation);
             },
             [&records](const nlohmann::ordered_json& f) { records.record_web_command(f); },
+            {},
             {}});
+  }
+
+  std::unique_ptr<web::TelemetryThread> telemetry_thread;
+  if (server) {
+    web::WebServer& srv = *server;
+    telemetry_thread = std::make_unique<web::TelemetryThread>(
+        web::TelemetryStreamConfig{.loop_rate_hz = cfg.loop.rate_hz,
+                                   .axis_names = axis_names,
+                                   .design = cfg.design_force,
+                                   .event_log = records.event_log_path()},
+        *fanout, board,
+        web::StreamSink{[&srv](web::StreamFrame f) { srv.publish(std::move(f)); },
+                        [&srv] { return srv.stream_clients(); }});
   }
 
   // Signals are taken synchronously by the main thread (sigtimedwait); every thread, the RT
@@ -273,6 +293,7 @@ int run_daemon(const RunOptions& options) {
   // "ambd-rt" in ps -L / top -H, and for tests that freeze this one thread.
   (void)pthread_setname_np(rt.native_handle(), "ambd-rt");
   if (server) server->start();  // after the signal mask: it inherits it
+  if (telemetry_thread) telemetry_thread->start();
   SystemdNotifier notifier;
   ServiceNotifications service(notifier);
   if (notifier.enabled()) {
@@ -316,7 +337,10 @@ int run_daemon(const RunOptions& options) {
       drain_event(e);
     }
     TelemetryRecord rec;
-    while (telemetry->try_pop(rec)) records.on_telemetry(rec);
+    while (telemetry->try_pop(rec)) {
+      records.on_telemetry(rec);
+      if (telemetry_thread) (void)fanout->try_push(rec);
+    }
     (void)status_box->try_read(status);
   };
 
@@ -385,6 +409,7 @@ int run_daemon(const RunOptions& options) {
   }
   service.stopping(exit_code == 0 ? "exit" : "forced exit");
   inbox.close();  // its answers go to the server's queue, still there
+  if (telemetry_thread) telemetry_thread->stop();  // before the server it publishes to
   if (server) server->stop();
   stop.store(true, std::memory_order_release);
   rt.join();  // the loop opens the coils on its way out

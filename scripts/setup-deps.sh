@@ -10,6 +10,8 @@ packages=(
   nlohmann-json3-dev   # config, scenarios, reports
   libcli11-dev         # command-line parsing
   libboost-dev         # Boost.Beast / Asio: the web server (web/)
+  libssl-dev           # OpenSSL: the web server's optional TLS (web/)
+  openssl              # the openssl CLI: the TLS test makes a self-signed certificate
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libsystemd-dev       # sd_notify: READY/STATUS/WATCHDOG to systemd

@@ -87,18 +87,15 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
   }
   if (route->write) return post_command(request, respond);
 
-  if (!c_.public_read && !authorized(request)) {
-    return respond(failures_.blocked(request.client, FailedAttempts::Clock::now())
-                       ? error(429, "too many failed token attempts: wait a minute")
-                       : unauthorized());
-  }
+  if (auto refusal = refuse_read(request)) return respond(*refusal);
   if (path == "/api/v1/status") {
     return respond(json_response(200, status_json(c_.status.read(), c_.axis_names)));
   }
   if (path == "/metrics") {
     return respond(ApiResponse{200,
                                "text/plain; version=0.0.4",
-                               metrics_text(c_.status.read(), c_.sessions ? c_.sessions() : 0),
+                               metrics_text(c_.status.read(), c_.sessions ? c_.sessions() : 0,
+                                            c_.stream_clients ? c_.stream_clients() : 0),
                                {}});
   }
   // /api/v1/events
@@ -115,6 +112,22 @@ void Api::handle(const ApiRequest& request, const Respond& respond) {
       "{\"since\":" + std::to_string(since) + ",\"next\":" + std::to_string(lines.next) +
           ",\"count\":" + std::to_string(lines.count) + ",\"events\":" + lines.json_array + "}\n",
       {}});
+}
+
+std::optional<ApiResponse> Api::refuse_read(const ApiRequest& request, bool token_in_query) {
+  if (c_.public_read) return std::nullopt;
+  const std::string_view target = request.target;
+  const std::size_t q = target.find('?');
+  const auto token =
+      q == std::string_view::npos || !token_in_query || !request.authorization.empty()
+          ? std::nullopt
+          : query_value(target.substr(q + 1), "token");
+  ApiRequest with_token = request;
+  if (token) with_token.authorization = "Bearer " + std::string(*token);
+  if (authorized(with_token)) return std::nullopt;
+  return failures_.blocked(request.client, FailedAttempts::Clock::now())
+             ? error(429, "too many failed token attempts: wait a minute")
+             : unauthorized();
 }
 
 bool Api::authorized(const ApiRequest& request) {

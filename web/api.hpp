@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -50,6 +51,8 @@ struct ApiContext {
   std::function<void(const nlohmann::ordered_json& fields)> audit;
   /// The server's open connections (for /metrics).
   std::function<std::size_t()> sessions;
+  /// Those of them on GET /api/v1/stream.
+  std::function<std::size_t()> stream_clients;
 };
 
 class Api {
@@ -66,8 +69,17 @@ class Api {
   /// A request the server refused before it was whole (413 body too long, 431 header too
   /// long): audited if it was a write.
   void refused_by_transport(const ApiRequest& request, int status, const std::string& why) const;
+  /// The read rule (web.public_read, else the bearer token) for a request the server answers
+  /// itself (the stream's upgrade): nothing if it may read, else the 401 or 429 to send.
+  /// token_in_query: a `token=` query parameter stands for a missing Authorization header
+  /// (a browser's WebSocket cannot set headers).
+  [[nodiscard]] std::optional<ApiResponse> refuse_read(const ApiRequest& request,
+                                                       bool token_in_query = false);
   /// The server's count of open connections, for /metrics.
   void set_sessions(std::function<std::size_t()> sessions) { c_.sessions = std::move(sessions); }
+  void set_stream_clients(std::function<std::size_t()> clients) {
+    c_.stream_clients = std::move(clients);
+  }
 
  private:
   /// Whether the request carries the token; a failure counts against its client.

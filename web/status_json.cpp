@@ -73,7 +73,8 @@ nlohmann::ordered_json status_json(const StatusSnapshot& s,
   return j;
 }
 
-std::string metrics_text(const StatusSnapshot& s, std::size_t web_sessions) {
+std::string metrics_text(const StatusSnapshot& s, std::size_t web_sessions,
+                         std::size_t stream_clients) {
   const daemon::LoopStatus& l = s.loop;
   std::string out;
   out += "# HELP ambd_state The supervisor's state (1: the present one)\n# TYPE ambd_state gauge\n";
@@ -114,6 +115,8 @@ std::string metrics_text(const StatusSnapshot& s, std::size_t web_sessions) {
          s.counters.levitated_s);
   metric(out, "ambd_web_sessions", "gauge", "Open connections to the web API",
          static_cast<double>(web_sessions));
+  metric(out, "ambd_web_stream_clients", "gauge", "WebSocket clients of /api/v1/stream",
+         static_cast<double>(stream_clients));
   return out;
 }
 

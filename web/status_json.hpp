@@ -14,7 +14,8 @@ namespace ambd::web {
 [[nodiscard]] nlohmann::ordered_json status_json(const StatusSnapshot& s,
                                                  const std::vector<std::string>& axis_names);
 
-/// web_sessions: the server's open connections.
-[[nodiscard]] std::string metrics_text(const StatusSnapshot& s, std::size_t web_sessions);
+/// web_sessions: the server's open connections; stream_clients: those of them on the stream.
+[[nodiscard]] std::string metrics_text(const StatusSnapshot& s, std::size_t web_sessions,
+                                       std::size_t stream_clients = 0);
 
 }  // namespace ambd::web

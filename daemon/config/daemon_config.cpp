@@ -40,6 +40,7 @@ DaemonConfig load_daemon_config(const std::string& path, nlohmann::ordered_json*
   c.plant = make_plant(plant_section, nullptr, c.seed, period_s);
   const double clearance_m = plant_param(plant_section, "clearance");
   const double amplifier_limit_A = plant_param(plant_section, "current_limit");
+  c.design_force = design_force(plant_section);
 
   c.controller = config::read_controller_value(root, c.plant->axes(), period_s);
   c.supervisor = config::read_supervisor_value(root, c.plant->axes(), clearance_m);

@@ -13,6 +13,7 @@
 
 #include "control/controllers/controller.hpp"
 #include "control/plant/plant.hpp"
+#include "daemon/config/design_force.hpp"
 #include "daemon/config/records_config.hpp"
 #include "daemon/config/web_config.hpp"
 #include "daemon/rig/fault_spec.hpp"
@@ -43,6 +44,8 @@ struct DaemonConfig {
   std::vector<FaultSpec> faults;
   RecordsConfig records{};  ///< event log, counters, trip captures (records.hpp)
   WebConfig web{};          ///< the operator's HTTP API (web/)
+  /// The design plant's force constants (the stream's force estimate); none for model B.
+  std::optional<DesignForce> design_force;
 };
 
 /// Reads and validates path. Throws config::ConfigError "file:line: /pointer/key: rule" on

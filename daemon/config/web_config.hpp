@@ -2,6 +2,7 @@
 // The daemon config's "web" section: the operator's HTTP API (web/, docs/web-api.md).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "daemon/config/json_reader.hpp"
 
@@ -21,6 +22,11 @@ struct WebConfig {
   bool allow_plain_http = false;
   double read_timeout_s = 10.0;    ///< a request's header and body must arrive within this
   double command_timeout_s = 2.0;  ///< a command with no reply from the loop by then: 504
+  /// Origins (scheme://host[:port]) besides the server's own whose pages may open the stream.
+  std::vector<std::string> allowed_origins;
+  /// "tls": {"cert_file", "key_file"} (PEM; both or neither): TLS on every connection.
+  std::string tls_cert_file;
+  std::string tls_key_file;
 };
 
 /// The optional "web" section (unknown keys are errors).

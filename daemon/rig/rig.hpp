@@ -21,6 +21,11 @@ struct RigSample {
   std::uint64_t seq = 0;  ///< advances by one per fresh sample; repeated -> stale
   control::Measurement measurement{};
   bool flagged_stale = false;  ///< the rig itself says this sample is stale or corrupt
+  /// The bearing force on the housing [N] per axis as the rig knows it for certain: the sim
+  /// rig's plant truth (its "f_<axis>" signals). A real rig has none (has_plant_force false);
+  /// the telemetry stream then shows only the design estimate k_x x + k_i i.
+  control::AxisArray plant_force_N{};
+  bool has_plant_force = false;
 };
 
 /// What the loop commands each period.

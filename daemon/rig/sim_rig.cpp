@@ -20,6 +20,15 @@ SimRig::SimRig(std::unique_ptr<plant::Plant> plant, double period_s, const SimRi
     throw std::invalid_argument("SimRig: motor_accel_hz_per_s must be >= 0");
   }
   delay_line_.assign(static_cast<std::size_t>(config.delay_samples), control::AxisArray{});
+  const auto names = plant_->signal_names();
+  signals_.assign(names.size(), 0.0);
+  const auto axis_names = plant_->axis_names();
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    force_index_[a] = names.size();
+    if (a >= axis_names.size()) continue;
+    const auto it = std::find(names.begin(), names.end(), "f_" + axis_names[a]);
+    force_index_[a] = static_cast<std::size_t>(it - names.begin());
+  }
 }
 
 RigStatus SimRig::read(RigSample& sample) noexcept {
@@ -32,6 +41,13 @@ RigStatus SimRig::read(RigSample& sample) noexcept {
   sample.measurement = plant_->sample();
   sample.seq = ++seq_;
   sample.flagged_stale = false;
+  plant_->signals(signals_);
+  sample.has_plant_force = !signals_.empty();
+  for (std::size_t a = 0; a < control::kMaxAxes; ++a) {
+    const bool known = force_index_[a] < signals_.size();
+    sample.plant_force_N[a] = known ? signals_[force_index_[a]] : 0.0;
+    if (a < plant_->axes() && !known) sample.has_plant_force = false;
+  }
   return RigStatus::kOk;
 }
 

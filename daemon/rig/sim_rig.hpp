@@ -14,6 +14,7 @@
 // scenario's speed profile, an imposed speed). Faults: a FaultRig around this one
 // (daemon/rig/fault_rig.hpp), on this rig's clock, the plant's time; its unbalance steps go to
 // the plant (a plant::UnbalanceStep).
+#include <array>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -64,6 +65,10 @@ class SimRig final : public Rig {
   control::AxisArray applied_A_{};
   std::uint64_t seq_ = 0;
   RigHealth health_{};
+  // The plant's truth signals, read into signals_ each sample; force_index_[a] is axis a's
+  // "f_<axis>" in them (signals_.size(): the plant has none).
+  std::vector<double> signals_;
+  std::array<std::size_t, control::kMaxAxes> force_index_{};
 };
 
 }  // namespace ambd::daemon

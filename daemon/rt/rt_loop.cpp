@@ -324,6 +324,8 @@ void RtLoop::period(double now_s) noexcept {
   rec.seq = sample_.seq;
   rec.measurement = sample_.measurement;
   rec.current_ref_A = command_.current_ref_A;
+  rec.plant_force_N = sample_.plant_force_N;
+  rec.has_plant_force = sample_.has_plant_force;
   rec.state = decision_.state;
   rec.mode = decision_.mode;
   (void)channels_.telemetry.try_push(rec);

@@ -63,6 +63,8 @@ struct TelemetryRecord {
   std::uint64_t seq = 0;
   control::Measurement measurement{};
   control::AxisArray current_ref_A{};
+  control::AxisArray plant_force_N{};  ///< the rig's own force, if has_plant_force (RigSample)
+  bool has_plant_force = false;
   supervisor::State state = supervisor::State::kIdle;
   supervisor::ControllerMode mode = supervisor::ControllerMode::kOff;
 };

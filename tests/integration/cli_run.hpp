@@ -20,8 +20,9 @@ struct CliRun {
   std::string output;  // stdout and stderr together
 };
 
-inline CliRun run_ambd(const std::string& args) {
-  const std::string cmd = std::string(AMBD_BINARY) + " " + args + " 2>&1";
+/// A shell command (e.g. openssl), stdout and stderr together.
+inline CliRun run_command(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CliRun r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
@@ -30,6 +31,10 @@ inline CliRun run_ambd(const std::string& args) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+inline CliRun run_ambd(const std::string& args) {
+  return run_command(std::string(AMBD_BINARY) + " " + args);
 }
 
 /// A file in this process's scratch directory (created on first use; per process, so that

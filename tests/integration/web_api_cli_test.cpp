@@ -31,6 +31,7 @@
 
 #include "cli_run.hpp"
 #include "web/http_client.hpp"
+#include "web_daemon.hpp"
 
 namespace {
 
@@ -63,63 +64,7 @@ Reply command(int port, const std::string& body, const std::string& token) {
   return request(port, http::verb::post, "/api/v1/commands", body, token);
 }
 
-// The daemon in the background, its output in a file; SIGTERM (land, exit 0) at the end.
-class Daemon {
- public:
-  Daemon(const fs::path& dir, const std::string& config) : dir_(dir) {
-    out_ = dir / "out.txt";
-    pid_ = fork();
-    if (pid_ == 0) {
-      const std::string cmd = std::string(AMBD_BINARY) + " run --config " + config +
-                              " --web-port 0 --duration-s 60 --log-dir " + (dir / "log").string() +
-                              " --state-dir " + (dir / "state").string() + " > " + out_.string() +
-                              " 2>&1";
-      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    for (int i = 0; i < 200 && port_ == 0; ++i) {
-      std::this_thread::sleep_for(50ms);
-      const std::string text = output();
-      const std::string key = "listening on http://127.0.0.1:";
-      if (const auto at = text.find(key); at != std::string::npos) {
-        port_ = std::atoi(text.c_str() + at + key.size());
-      }
-    }
-  }
-  ~Daemon() {
-    if (pid_ > 0 && !waited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  [[nodiscard]] int port() const { return port_; }
-  [[nodiscard]] std::string output() const {
-    std::ifstream in(out_);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
-  [[nodiscard]] std::string token() const {
-    std::ifstream in(dir_ / "state" / "web-token");
-    std::string t;
-    in >> t;
-    return t;
-  }
-  int stop() {
-    kill(pid_, SIGTERM);
-    int st = 0;
-    waitpid(pid_, &st, 0);
-    waited_ = true;
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  }
-
- private:
-  fs::path dir_;
-  fs::path out_;
-  pid_t pid_ = -1;
-  int port_ = 0;
-  bool waited_ = false;
-};
+using Daemon = ambd::test::WebDaemon;
 
 std::string config_with_web(const fs::path& dir, const nlohmann::json& web) {
   nlohmann::json cfg = ambd::test::read_shipped_json("config/ambd.json");
