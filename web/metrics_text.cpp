@@ -50,7 +50,8 @@ using supervisor::to_string;
 }  // namespace
 
 std::string metrics_text(const StatusSnapshot& s, const std::vector<std::string>& axis_names,
-                         std::size_t web_sessions, const ResponseCounts& responses) {
+                         std::size_t web_sessions, std::size_t stream_clients,
+                         const ResponseCounts& responses) {
   const daemon::LoopStatus& l = s.loop;
   std::string out;
   one_hot(out, "ambd_state", "The supervisor's state (1: the present one)", "state",
@@ -145,6 +146,8 @@ std::string metrics_text(const StatusSnapshot& s, const std::vector<std::string>
 
   metric(out, "ambd_web_sessions", "gauge", "Open connections to the web API",
          static_cast<double>(web_sessions));
+  metric(out, "ambd_web_stream_clients", "gauge", "WebSocket clients of /api/v1/stream",
+         static_cast<double>(stream_clients));
   family(out, "ambd_web_responses_total", "counter",
          "The API's answers by status code (code \"other\": any code not listed)");
   for (std::size_t k = 0; k <= ResponseCounts::kCodes.size(); ++k) {

@@ -33,9 +33,10 @@ class ResponseCounts {
   std::array<std::atomic<std::uint64_t>, kCodes.size() + 1> counts_{};
 };
 
-/// web_sessions: the server's open connections.
+/// web_sessions: the server's open connections; stream_clients: those of them on the stream.
 [[nodiscard]] std::string metrics_text(const StatusSnapshot& s,
                                        const std::vector<std::string>& axis_names,
-                                       std::size_t web_sessions, const ResponseCounts& responses);
+                                       std::size_t web_sessions, std::size_t stream_clients,
+                                       const ResponseCounts& responses);
 
 }  // namespace ambd::web

@@ -2,6 +2,7 @@
 // The daemon config's "web" section: the operator's HTTP API (web/, docs/web-api.md).
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "daemon/config/json_reader.hpp"
 
@@ -24,6 +25,11 @@ struct WebConfig {
   /// The dashboard's built assets (resolved against the config's folder). Empty: found from
   /// the binary (web::default_ui_dir: the build's web/ui/dist, or /usr/share/ambd/ui).
   std::string ui_dir;
+  /// Origins (scheme://host[:port]) besides the server's own whose pages may open the stream.
+  std::vector<std::string> allowed_origins;
+  /// "tls": {"cert_file", "key_file"} (PEM; both or neither): TLS on every connection.
+  std::string tls_cert_file;
+  std::string tls_key_file;
 };
 
 /// The optional "web" section (unknown keys are errors).

@@ -79,6 +79,7 @@ class Process {
     }
   }
   [[nodiscard]] std::string output() const { return file_text(out_); }
+  [[nodiscard]] pid_t pid() const { return pid_; }
   /// Sends sig and waits: the exit code (-1 if it did not exit by itself).
   int stop(int sig = SIGTERM) {
     if (!waited_) kill(pid_, sig);
@@ -102,17 +103,19 @@ class Process {
 // The daemon in the background, its output in a file; SIGTERM (land, exit 0) at the end.
 class Daemon {
  public:
-  /// extra_args: more of `ambd run`'s options ("--script FILE").
-  Daemon(const fs::path& dir, const std::string& config, const std::string& extra_args = "")
+  /// extra_args: more of `ambd run`'s options ("--script FILE"); scheme: "http", or "https"
+  /// with web.tls.
+  Daemon(const fs::path& dir, const std::string& config, const std::string& extra_args = "",
+         const std::string& scheme = "http")
       : dir_(dir),
         process_(std::string(AMBD_BINARY) + " run --config " + config +
-                     " --web-port 0 --duration-s 60 --log-dir " + (dir / "log").string() +
+                     " --web-port 0 --duration-s 90 --log-dir " + (dir / "log").string() +
                      " --state-dir " + (dir / "state").string() + " " + extra_args,
                  dir / "out.txt") {
+    const std::string key = "listening on " + scheme + "://127.0.0.1:";
     for (int i = 0; i < 200 && port_ == 0; ++i) {
       std::this_thread::sleep_for(50ms);
       const std::string text = output();
-      const std::string key = "listening on http://127.0.0.1:";
       if (const auto at = text.find(key); at != std::string::npos) {
         port_ = std::atoi(text.c_str() + at + key.size());
       }
@@ -127,6 +130,15 @@ class Daemon {
     return t;
   }
   int stop() { return process_.stop(SIGTERM); }
+  /// The daemon's resident set [kB] (VmRSS), -1 if unknown.
+  [[nodiscard]] long rss_kb() const {
+    std::ifstream in("/proc/" + std::to_string(process_.pid()) + "/status");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+    }
+    return -1;
+  }
 
  private:
   fs::path dir_;
