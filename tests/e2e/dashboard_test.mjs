@@ -77,7 +77,9 @@ try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
-  page.on('console', (m) => { if (m.type() === 'error' && !/status of 40[14]|ERR_CONNECTION_REFUSED|WebSocket/.test(m.text())) pageErrors.push(m.text()); });
+  // Expected refusals: 401/404 the page shows; 426, the page's plain GET probe of /api/v1/stream
+  // (Upgrade Required: the stream is there); a refused connection while the daemon restarts.
+  page.on('console', (m) => { if (m.type() === 'error' && !/status of 40[14]|status of 426|ERR_CONNECTION_REFUSED|WebSocket/.test(m.text())) pageErrors.push(m.text()); });
   await page.goto(`${base}/`);
 
   const badge = () => page.textContent('#state-badge');

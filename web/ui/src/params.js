@@ -127,6 +127,7 @@ export class ParamEditors {
 
   async apply(s, value, answer, apply) {
     apply.disabled = true;
+    answer.textContent = '';  // this answer, not the last one
     const a = await request('PATCH', '/api/v1/params', patchFor(s.key, value));
     if (!a.ok) {
       answer.className = 'answer-line refused';
