@@ -32,6 +32,9 @@ nlohmann::ordered_json status_json(const StatusSnapshot& s,
   j["mode"] = supervisor::to_string(l.mode);
   j["coils_on"] = l.coils_on;
   j["speed_hz"] = l.speed_hz;
+  // The notch's phase while compensating (scheduled or an override), else null.
+  j["theta_deg"] = l.theta_valid ? nlohmann::ordered_json(l.theta_rad * 180.0 / std::numbers::pi)
+                                 : nlohmann::ordered_json(nullptr);
   j["iso_zone"] = control::to_string(l.zone);
   j["displacement_fraction"] = l.displacement_fraction;
   j["alarms"] = l.alarms;

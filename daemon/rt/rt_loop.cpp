@@ -107,10 +107,13 @@ void RtLoop::run_controller(const control::Measurement& m) noexcept {
       compensation_->disable_compensation();
     }
     // An operator's theta holds against the schedule while it lasts (end_theta_override_...).
+    notch_theta_valid_ = false;
     if (d.mode == ControllerMode::kCompensating && params_.theta_override.active) {
-      (void)compensation_->set_notch_theta(params_.theta_override.theta_rad);
+      notch_theta_valid_ = compensation_->set_notch_theta(params_.theta_override.theta_rad);
+      notch_theta_rad_ = params_.theta_override.theta_rad;
     } else if (d.mode == ControllerMode::kCompensating && d.theta_scheduled) {
-      (void)compensation_->set_notch_theta(d.theta_rad);
+      notch_theta_valid_ = compensation_->set_notch_theta(d.theta_rad);
+      notch_theta_rad_ = d.theta_rad;
     }
     if (d.mode == ControllerMode::kCompensating && d.conical_theta_scheduled) {
       (void)compensation_->set_conical_notch_theta(d.conical_theta_rad);
@@ -422,6 +425,8 @@ void RtLoop::publish_status() noexcept {
   s.telemetry_dropped = channels_.telemetry.dropped();
   s.events_dropped = channels_.events.dropped();
   s.rig_deactivated = rig_deactivated_;
+  s.theta_valid = notch_theta_valid_;
+  s.theta_rad = notch_theta_rad_;
   s.theta_override = params_.theta_override.active;
   s.theta_override_rad = params_.theta_override.theta_rad;
   s.theta_override_low_hz = params_.theta_override.low_hz;

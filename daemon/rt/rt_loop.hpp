@@ -124,6 +124,10 @@ struct LoopStatus {
   std::uint64_t params_revision = 0;  ///< the set in effect
   /// CLOCK_MONOTONIC [s] when the loop took that set (0: the start's), for the hand-over's time.
   double params_taken_s = 0.0;
+  /// The notch's phase this period while compensating (the schedule's, or an override's);
+  /// theta_valid false otherwise.
+  bool theta_valid = false;
+  double theta_rad = 0.0;
   bool theta_override = false;  ///< an operator's theta holds against the schedule
   double theta_override_rad = 0.0;
   double theta_override_low_hz = 0.0;
@@ -224,6 +228,8 @@ class RtLoop {
   std::array<bool, control::kMaxAxes> saturated_{};
   std::uint32_t overrun_streak_ = 0;
   bool rig_deactivated_ = false;  // latched: the rig said it will not come back
+  bool notch_theta_valid_ = false;  // the notch was given a theta this period
+  double notch_theta_rad_ = 0.0;
   struct PendingNotice {
     double last_queued_s = -1e300;
     std::uint32_t periods = 0;  // since the last one queued

@@ -106,6 +106,8 @@ try {
   await page.click('button[data-command=enable_compensation]');
   check(await waitFor('compensating', async () => (await badge()) === 'compensating'), 'compensation on at 60 Hz: compensating');
   check(await page.locator('#theta-note').textContent().then((t) => t.includes('60.0 Hz')), 'the operating point is on the theta schedule');
+  const theta = await page.evaluate(() => window.ambdDashboard.lastStatus?.theta_deg);
+  check(Number.isFinite(theta), `status has the notch's theta while compensating (${theta} deg)`);
 
   // Live parameters and the stream, when this daemon has them.
   const paramsAnswer = await page.request.get(`${base}/api/v1/params`);

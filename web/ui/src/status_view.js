@@ -29,7 +29,7 @@ export function renderStatus(container, s) {
   container.dataset.sequence = s.snapshot?.sequence ?? '';
   container.replaceChildren(
     tile('speed', `${fmt(s.speed_hz)} Hz`, 'big'),
-    tile(theta === null ? 'theta (not in status)' : 'theta', theta === null ? '-' : `${fmt(theta)} deg`, 'big'),
+    tile('theta', theta === null ? '- (not compensating)' : `${fmt(theta)} deg`, 'big'),
     ...Object.entries(zones).map(([a, z]) => tile(`ISO zone ${a}${perAxis}`, z ?? '-', `zone zone-${z}`)),
     ...Object.entries(s.displacement_m ?? {}).map(([a, v]) => tile(`displacement ${a}`, `${fmt(v * 1e6, 2)} um`)),
     ...Object.entries(s.current_ref_A ?? {}).map(([a, v]) => tile(`current ref ${a}`, `${fmt(v, 3)} A`)),
