@@ -227,7 +227,7 @@ class RtLoop {
   RigCommand command_{};
   std::array<bool, control::kMaxAxes> saturated_{};
   std::uint32_t overrun_streak_ = 0;
-  bool rig_deactivated_ = false;  // latched: the rig said it will not come back
+  bool rig_deactivated_ = false;    // latched: the rig said it will not come back
   bool notch_theta_valid_ = false;  // the notch was given a theta this period
   double notch_theta_rad_ = 0.0;
   struct PendingNotice {
