@@ -29,8 +29,8 @@ mode="${MODE:-sequential}"
 case "$mode" in sequential | concurrent) ;; *) echo "MODE is sequential or concurrent"; exit 2 ;; esac
 
 prio="$(sed -n 's/.*"priority": *\([0-9][0-9]*\).*/\1/p' "$config" | head -1)"
-rate_hz="$(sed -n 's/.*"rate_hz": *\([0-9][0-9]*\).*/\1/p' "$config" | head -1)"
-[ -n "$prio" ] && [ -n "$rate_hz" ] || { echo "cannot read rt.priority / rt.rate_hz of $config"; exit 2; }
+rate_hz="$(sed -n 's/.*"control_rate_hz": *\([0-9][0-9]*\).*/\1/p' "$config" | head -1)"
+[ -n "$prio" ] && [ -n "$rate_hz" ] || { echo "cannot read rt.priority / control_rate_hz of $config"; exit 2; }
 interval_us=$((1000000 / rate_hz))
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
@@ -40,8 +40,46 @@ echo "ambd: $ambd run --config $config --levitate --duration-s $duration_s"
 echo "cyclictest: cyclictest -p $prio -i $interval_us -m -q -D ${duration_s}s --default-system --histogram=10000"
 echo "(SCHED_FIFO $prio, ${interval_us} us interval, $rounds round(s) of ${duration_s} s each, $mode)"
 
+# ambd's own share of a stall, beside the machine's: its RT thread's minor/major page faults
+# and involuntary context switches between 2 s after the start (mlockall and the prefault
+# done, levitated) and 1 s before the end, read from /proc while it runs. A SCHED_FIFO thread
+# is switched out involuntarily only by something of higher priority (a kernel thread, an
+# interrupt's thread, the hypervisor's stall shows as none): page faults are ambd's to remove.
+rt_thread_counters() {  # PID -> "minflt majflt nonvoluntary_ctxt_switches" of ambd-rt
+  local pid="$1" t
+  for t in /proc/"$pid"/task/*; do
+    if [ "$(cat "$t/comm" 2>/dev/null)" = ambd-rt ]; then
+      # stat fields 10 and 12 are minflt and majflt (after the comm in parentheses).
+      local stat flt
+      stat="$(cat "$t/stat")"
+      flt="$(sed 's/^.*) //' <<<"$stat" | awk '{ print $8, $10 }')"
+      echo "$flt $(awk '/^nonvoluntary_ctxt_switches/ { print $2 }' "$t/status")"
+      return
+    fi
+  done
+}
+steal_ticks() {  # the machine's: time the hypervisor ran something else (all CPUs) [ticks]
+  awk '/^cpu / { print $9 }' /proc/stat
+}
 run_ambd() {
-  "$ambd" run --config "$config" --levitate --duration-s "$duration_s" > "$tmp/ambd.log" 2>&1
+  local steal0
+  steal0="$(steal_ticks)"
+  "$ambd" run --config "$config" --levitate --duration-s "$duration_s" > "$tmp/ambd.log" 2>&1 &
+  local pid=$! before="" after=""
+  if [ "$duration_s" -ge 4 ]; then
+    sleep 2
+    before="$(rt_thread_counters "$pid")"
+    sleep $((duration_s - 3))
+    after="$(rt_thread_counters "$pid")"
+  fi
+  wait "$pid"
+  echo $(($(steal_ticks) - steal0)) > "$tmp/steal.txt"
+  if [ -n "$before" ] && [ -n "$after" ]; then
+    paste -d' ' <(tr ' ' '\n' <<<"$after") <(tr ' ' '\n' <<<"$before") |
+      awk '{ printf "%d ", $1 - $2 } END { print "" }' > "$tmp/ambd_rt_counters.txt"
+  else
+    echo "? ? ?" > "$tmp/ambd_rt_counters.txt"
+  fi
 }
 run_cyclictest() {
   cyclictest -p "$prio" -i "$interval_us" -m -q -D "${duration_s}s" --default-system \
@@ -88,9 +126,13 @@ for ((r = 1; r <= rounds; r++)); do
   a="$(ambd_figures)"
   c="$(cyclictest_figures)"
   [ -n "$a" ] || { echo "no latency line from ambd:"; cat "$tmp/ambd.log"; exit 1; }
-  echo "round $r: ambd p50/p99/max $a us; cyclictest $c us"
+  read -r minflt majflt nivcsw < "$tmp/ambd_rt_counters.txt"
+  echo "round $r: ambd p50/p99/max $a us; cyclictest $c us; ambd-rt in steady state:" \
+    "$minflt minor + $majflt major page faults, $nivcsw involuntary switches;" \
+    "machine steal $(cat "$tmp/steal.txt") ticks ($(getconf CLK_TCK)/s)"
   echo "$a" >> "$tmp/ambd.txt"
   echo "$c" >> "$tmp/cyclictest.txt"
+  echo "$a $c" | awk '{ printf "%.3f %.3f %.3f\n", ($4 > 0 ? $1 / $4 : 0), ($5 > 0 ? $2 / $5 : 0), ($6 > 0 ? $3 / $6 : 0) }' >> "$tmp/ratios.txt"
 done
 
 # Over rounds: the median of each p50 and p99, the worst max.
@@ -114,3 +156,19 @@ awk -v a50="$a50" -v a99="$a99" -v amax="$amax" -v c50="$c50" -v c99="$c99" -v c
     ok = c99 > 0 && cmax > 0 && a99 / c99 <= 1.2 && amax / cmax <= 1.2
     printf "goal (p99 and max within 1.2x of cyclictest): %s\n", ok ? "met" : "not met"
   }'
+if [ "$rounds" -gt 1 ]; then
+  # Per round, ambd / cyclictest, so that one stall of the machine decides one round, not all.
+  awk '{ for (k = 1; k <= 3; k++) { v[k, NR] = $k; if ($k > worst[k]) worst[k] = $k } }
+       function median(k, n,   a, i, j, t) {
+         for (i = 1; i <= n; i++) a[i] = v[k, i]
+         for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (a[j] < a[i]) { t = a[i]; a[i] = a[j]; a[j] = t }
+         return n % 2 ? a[(n + 1) / 2] : (a[n / 2] + a[n / 2 + 1]) / 2
+       }
+       END {
+         printf "\nper-round ratio ambd / cyclictest over %d rounds:\n", NR
+         printf "%-12s %8s %8s %8s\n", "", "p50", "p99", "max"
+         printf "%-12s %8.2f %8.2f %8.2f\n", "median", median(1, NR), median(2, NR), median(3, NR)
+         printf "%-12s %8.2f %8.2f %8.2f\n", "worst", worst[1], worst[2], worst[3]
+         printf "goal (median p99 and max ratio within 1.2): %s\n", (median(2, NR) <= 1.2 && median(3, NR) <= 1.2) ? "met" : "not met"
+       }' "$tmp/ratios.txt"
+fi
