@@ -47,9 +47,9 @@ double to_si(const SignalSpec& signal, std::int64_t raw) noexcept {
   return (static_cast<double>(raw) * signal.factor + signal.offset) * signal.si_per_unit;
 }
 
-bool to_raw(const SignalSpec& signal, double si_value, std::int64_t& raw) noexcept {
-  if (!std::isfinite(si_value)) return false;
-  const double steps = (si_value / signal.si_per_unit - signal.offset) / signal.factor;
+bool to_raw(const SignalSpec& signal, double value_si, std::int64_t& raw) noexcept {
+  if (!std::isfinite(value_si)) return false;
+  const double steps = (value_si / signal.si_per_unit - signal.offset) / signal.factor;
   // Reject before rounding: a huge value would not fit the integer conversion.
   if (steps < static_cast<double>(signal.raw_min) - 1.0 ||
       steps > static_cast<double>(signal.raw_max) + 1.0) {

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "daemon/rig/can_send_result.hpp"
 #include "daemon/rig/monotonic_clock.hpp"
 
 namespace ambd::daemon::can {
@@ -74,19 +75,11 @@ LinkStatus UdpCanLink::send(const CanFrame& frame) noexcept {
     ++health_.send_errors;
     return LinkStatus::kError;
   }
-  const ssize_t sent = ::send(fd_, datagram.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL);
-  if (sent == static_cast<ssize_t>(n)) {
-    ++send_seq_;
-    ++health_.frames_sent;
-    return LinkStatus::kOk;
-  }
-  if (sent < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == ENOBUFS)) {
-    ++health_.send_busy;
-    return LinkStatus::kBusy;
-  }
-  // ECONNREFUSED: the peer is not listening (yet); any other failure alike.
-  ++health_.send_errors;
-  return LinkStatus::kError;
+  // ECONNREFUSED (the peer is not listening yet) is an error like any other.
+  const LinkStatus status =
+      count_send_result(::send(fd_, datagram.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL), n, health_);
+  if (status == LinkStatus::kOk) ++send_seq_;
+  return status;
 }
 
 bool UdpCanLink::read_datagram() noexcept {
