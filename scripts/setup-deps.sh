@@ -22,6 +22,8 @@ packages=(
   qemu-system-x86      # the ctest systemd_vm: boots Debian 12 with systemd as PID 1 (tests/systemd/vm/)
   mmdebstrap           # ... its root fs, from the Debian mirror apt uses here
   e2fsprogs            # ... as an ext4 image (mkfs.ext4 -d)
+  busybox-static       # the ctest can_vm: the guest's shell, ip and insmod (tests/can_vm/)
+  kmod cpio            # ... the CAN modules' load order (modprobe -d) and the initramfs
   python3-canmatrix    # tests/can: config/rig*.dbc through a standard DBC parser (cantools is not in Debian 12)
   python3-can          # tests/can: the codec's frames read back as a candump log
   python3-prometheus-client  # tests/web/metrics_format_test.py: /metrics through a real parser

@@ -14,6 +14,7 @@ target_link_libraries(ambd_unit_tests PRIVATE ambd_daemon ambd_warnings ambd_tes
 gtest_discover_tests(ambd_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(can)  # the rig protocol through standard tools (tests/can)
+add_subdirectory(can_vm)  # the SocketCAN link on a real kernel CAN stack, under qemu (tests/can_vm)
 
 # Integration tests: drive the real `ambd` binary and the simulator end to end.
 file(GLOB AMBD_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
