@@ -5,10 +5,12 @@
 # BINARY ARGS in it. Exit status: 0 if BINARY exited 0, else 1.
 # The project's copy of ../shared/tools/run-vcan-test.sh (a user's CI has no ../shared), with
 # the interfaces socketcan_vcan_test.cpp needs (FD and classic) and sch_plug (a queue that holds
-# frames: the test's full send buffer). BINARY must be statically linked: the guest has no
-# dynamic loader. Needs qemu-system-x86, busybox-static, kmod and cpio (scripts/setup-deps.sh).
+# frames: the test's full send buffer). A static BINARY runs as it is; a dynamic one takes its
+# libraries (ldd) into the guest. Needs qemu-system-x86, busybox-static, kmod and cpio
+# (scripts/setup-deps.sh).
 # Env: KROOT (setup_kernel.sh's output), VCAN_IFS ("NAME:MTU ...", default below; MTU 72 is
-# CAN FD, 16 classic only), TIMEOUT (s, default 300), VCAN_LOG (keep the console output).
+# CAN FD, 16 classic only), TIMEOUT (s, default 300), VCAN_LOG (keep the console output),
+# VCAN_PAYLOAD (a directory copied to /payload in the guest).
 set -eu
 [ $# -ge 1 ] && [ -x "$1" ] || { echo "usage: $0 STATIC_BINARY [ARGS...]" >&2; exit 2; }
 BIN=$1; shift
@@ -25,6 +27,14 @@ W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 R=$W/root; mkdir -p "$R/bin" "$R/mod" "$R/proc" "$R/sys" "$R/dev" "$R/tmp"
 cp /bin/busybox "$R/bin/busybox"            # its ip adds type vcan
 cp "$BIN" "$R/bin/testbin"
+# A dynamically linked BINARY (the daemon) takes its libraries along, from this machine (the
+# guest runs this machine's glibc then, the kernel is all it shares with Debian's image).
+if ldd "$BIN" >/dev/null 2>&1; then
+  ldd "$BIN" | awk '$2 == "=>" && $3 ~ /^\// {print $3} $1 ~ /^\// {print $1}' | sort -u |
+    while read -r lib; do mkdir -p "$R$(dirname "$lib")"; cp -L "$lib" "$R$lib"; done
+fi
+# VCAN_PAYLOAD: a directory the binary needs (configs), at /payload in the guest.
+[ -z "${VCAN_PAYLOAD:-}" ] || cp -r "$VCAN_PAYLOAD" "$R/payload"
 # The modules and their dependencies in load order, resolved on the host (kmod's modprobe on
 # the unpacked tree), decompressed if the kernel ships them compressed.
 n=0
