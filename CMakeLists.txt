@@ -96,6 +96,12 @@ ambd_room(ambd_daemon DIRS daemon PUBLIC ambd_sim ambd_web PRIVATE PkgConfig::LI
 add_executable(ambd daemon/main.cpp)
 target_link_libraries(ambd PRIVATE ambd_daemon ambd_warnings CLI11::CLI11)
 
+# daemon/rigsim/: amb-rig-sim, the rig firmware emulated on the far side of the rig protocol
+# (docs/rig-protocol.md): its own process, the built-in plant behind the UDP tunnel.
+ambd_room(ambd_rigsim DIRS daemon/rigsim PUBLIC ambd_config)
+add_executable(amb-rig-sim daemon/rigsim/main.cpp)
+target_link_libraries(amb-rig-sim PRIVATE ambd_rigsim ambd_warnings CLI11::CLI11)
+
 # web/ui: the dashboard's assets (npm + esbuild), built with the binary.
 include(cmake/web_ui.cmake)
 

@@ -20,6 +20,7 @@ declare -A allowed=(
   [daemon/records]="control/dsp control/plant control/controllers supervisor daemon/rig daemon/rt daemon/config"
   [daemon/sim]="control/dsp control/plant control/controllers control/design supervisor daemon/rig daemon/rt daemon/config daemon/records"
   [web]="control/dsp control/plant control/controllers supervisor daemon/rig daemon/rt daemon/config daemon/records"
+  [daemon/rigsim]="control/dsp control/plant daemon/rig daemon/config"
   [daemon]="control/dsp control/plant control/controllers control/design supervisor daemon/rig daemon/rt daemon/config daemon/records daemon/sim web"
 )
 rt_rooms="control/dsp control/plant control/controllers supervisor daemon/rig daemon/rt"
