@@ -25,3 +25,12 @@ add_test(NAME can_dbc_generator
                  ${PROJECT_SOURCE_DIR}/tools/rig_dbc_header.py ${PROJECT_SOURCE_DIR}/config/rig.dbc
                  ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(can_dbc_generator PROPERTIES LABELS can)
+
+# amb-rig-sim (daemon/rigsim): its firmware's state machine on an injected clock, and the
+# emulator's process through the protocol as ambd's end of the UDP tunnel sees it.
+add_executable(ambd_rigsim_tests rig_firmware_test.cpp rig_sim_protocol_test.cpp)
+target_link_libraries(ambd_rigsim_tests PRIVATE ambd_rigsim ambd_warnings ambd_test_source_tree
+                                                GTest::gtest_main)
+target_compile_definitions(ambd_rigsim_tests PRIVATE AMB_RIG_SIM="$<TARGET_FILE:amb-rig-sim>")
+add_dependencies(ambd_rigsim_tests amb-rig-sim)
+gtest_discover_tests(ambd_rigsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS can TIMEOUT 120)
