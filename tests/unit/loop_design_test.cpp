@@ -38,6 +38,11 @@ TEST(LoopDesign, PaperAPidFiguresAreTheRecordedOnes) {
       {"config/scenarios/levitation_pid.json", "config/controllers/pid_paper_a.json"});
 }
 
+TEST(LoopDesign, PaperAPidForCanFdFiguresAreTheRecordedOnes) {
+  expect_recorded_figures_match({"config/scenarios/levitation_pid_can_fd_4khz.json",
+                                 "config/controllers/pid_paper_a_can_fd_4khz.json"});
+}
+
 TEST(LoopDesign, PaperBPidFiguresAreTheRecordedOnes) {
   expect_recorded_figures_match(
       {"config/scenarios/paper_b_pid_step_20um.json", "config/controllers/pid_paper_b.json"});
