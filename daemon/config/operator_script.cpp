@@ -29,7 +29,8 @@ std::optional<supervisor::OperatorCommand> operator_command(const config::TimedC
     case CommandKind::kReferenceSine:
     case CommandKind::kSetNotchTheta:
     case CommandKind::kIdentifyStiffness:
-    case CommandKind::kSetParams:  // the main thread's (LiveParamService), not the loop's
+    case CommandKind::kSetParams:           // the main thread's (LiveParamService), not the loop's
+    case CommandKind::kMeasureSensitivity:  // a plan to the loop's excitation box
       return std::nullopt;
   }
   return std::nullopt;
@@ -49,6 +50,11 @@ std::vector<config::TimedCommand> load_operator_script(
     config::ObjectReader entry = list.object(i);
     // Supervised form: read_command refuses everything that is not an operator command.
     commands.push_back(config::read_command(entry, plant, kLongestScript_s, compensation, true));
+    if (commands.back().kind == config::CommandKind::kMeasureSensitivity) {
+      list.fail(i,
+                "measure_sensitivity runs in `ambd simulate` only for now (ambd run has no "
+                "excitation plan channel yet, docs/commissioning.md)");
+    }
   }
   root.finish();
   std::stable_sort(

@@ -1,5 +1,6 @@
 #include "daemon/config/timed_command.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "daemon/config/live_params.hpp"
@@ -18,6 +19,38 @@ std::size_t axis_index(ObjectReader& r, const plant::Plant& plant) {
   r.fail("axis", "must be one of this plant's axes " + list + ", got \"" + name + "\"");
 }
 
+SensitivityRequest read_sensitivity_request(ObjectReader& r, const plant::Plant& plant) {
+  SensitivityRequest q;
+  const auto names = plant.axis_names();
+  if (r.has("axes")) {
+    const nlohmann::json& axes = r.raw("axes");
+    if (!axes.is_array() || axes.empty()) r.fail("axes", "must be a list of axis names");
+    for (const nlohmann::json& a : axes) {
+      const auto it =
+          a.is_string() ? std::find(names.begin(), names.end(), a.get<std::string>()) : names.end();
+      if (it == names.end()) r.fail("axes", a.dump() + " is not an axis of this plant");
+      q.axis_mask |= 1U << static_cast<unsigned>(it - names.begin());
+    }
+  } else {
+    q.axis_mask = (1U << names.size()) - 1U;
+  }
+  q.from_hz = r.number("from_hz", q.from_hz, config::Range{0.1, 5000.0});
+  q.to_hz = r.number("to_hz", q.to_hz, config::Range{0.1, 5000.0});
+  if (!(q.to_hz > q.from_hz)) r.fail("to_hz", "must be above from_hz");
+  q.points_per_decade =
+      r.number("points_per_decade", q.points_per_decade, config::Range{1.0, 200.0});
+  q.amplitude_m = r.number("amplitude_m", q.amplitude_m, kPositive);
+  control::SteppedSineSettings& s = q.settings;
+  s.settle_periods = r.number("settle_periods", s.settle_periods, config::Range{0.0, 1000.0});
+  s.settle_min_s = r.number("settle_min_s", s.settle_min_s, config::Range{0.0, 10.0});
+  s.block_periods =
+      static_cast<std::uint32_t>(r.integer("block_periods", s.block_periods, 1, 10000));
+  s.block_min_s = r.number("block_min_s", s.block_min_s, config::Range{0.0, 10.0});
+  s.blocks = static_cast<std::uint32_t>(
+      r.integer("blocks", s.blocks, 2, static_cast<long>(control::kMaxSineBlocks)));
+  return q;
+}
+
 }  // namespace
 
 TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double duration_s,
@@ -25,11 +58,12 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
   r.schema_section("command");
   TimedCommand c;
   c.t_s = r.number("t_s", config::Range{0.0, duration_s});
-  c.name =
-      r.choice("command", {"levitate", "land", "reference", "reference_sine", "enable_compensation",
-                           "disable_compensation", "calibrate_runout", "set_notch_theta",
-                           "set_speed", "reset", "identify_stiffness", "set_params"});
-  const bool operator_only = c.name == "set_speed" || c.name == "reset" || c.name == "set_params";
+  c.name = r.choice("command",
+                    {"levitate", "land", "reference", "reference_sine", "enable_compensation",
+                     "disable_compensation", "calibrate_runout", "set_notch_theta", "set_speed",
+                     "reset", "identify_stiffness", "set_params", "measure_sensitivity"});
+  const bool operator_only = c.name == "set_speed" || c.name == "reset" || c.name == "set_params" ||
+                             c.name == "measure_sensitivity";
   const bool unsupervised_only = c.name == "reference" || c.name == "reference_sine" ||
                                  c.name == "set_notch_theta" || c.name == "identify_stiffness";
   if (operator_only && !supervised) {
@@ -45,6 +79,9 @@ TimedCommand read_command(ObjectReader r, const plant::Plant& plant, double dura
     c.speed_hz = r.number("speed_hz", config::Range{0.0, 5000.0});
   } else if (c.name == "reset") {
     c.kind = CommandKind::kReset;
+  } else if (c.name == "measure_sensitivity") {
+    c.kind = CommandKind::kMeasureSensitivity;
+    c.sensitivity = read_sensitivity_request(r, plant);
   } else if (c.name == "set_params") {
     // The keys here; their values against the running set when the command is due.
     c.kind = CommandKind::kSetParams;

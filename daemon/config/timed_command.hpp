@@ -2,11 +2,13 @@
 // The timed command vocabulary shared by scenarios ("commands", docs/scenario.md) and operator
 // scripts (`ambd run --script`, docs/daemon.md): one reader, so both take the same keys.
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 
 #include "control/controllers/compensation_control.hpp"
 #include "control/controllers/stiffness_identification_control.hpp"
+#include "control/dsp/stepped_sine.hpp"
 #include "control/plant/plant.hpp"
 #include "daemon/config/json_reader.hpp"
 
@@ -33,6 +35,19 @@ enum class CommandKind {
   /// A live parameter change (daemon/config/live_params.hpp): params, a merge patch of the
   /// params object, through the same validation and mailbox as PATCH /api/v1/params.
   kSetParams,
+  /// A stepped-sine sensitivity measurement while levitated (supervised scenarios only;
+  /// daemon/rt/excitation.hpp, docs/commissioning.md).
+  kMeasureSensitivity,
+};
+
+/// measure_sensitivity's keys.
+struct SensitivityRequest {
+  std::uint32_t axis_mask = 0;  ///< "axes" (default: all)
+  double from_hz = 10.0;
+  double to_hz = 2000.0;
+  double points_per_decade = 20.0;
+  double amplitude_m = 2e-6;  ///< at the controller's input
+  control::SteppedSineSettings settings{};
 };
 
 struct TimedCommand {
@@ -51,6 +66,7 @@ struct TimedCommand {
   control::StiffnessIdentificationRequest identification;  ///< identify_stiffness
   nlohmann::json params;                                   ///< set_params: the patch
   std::string why;                                         ///< set_params: the reason logged
+  SensitivityRequest sensitivity;                          ///< measure_sensitivity
 };
 
 /// One entry of a "commands" list (docs/scenario.md): t_s within [0, duration_s], the command

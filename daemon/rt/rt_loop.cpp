@@ -50,7 +50,8 @@ RtLoop::RtLoop(Rig& rig, control::Controller& controller, supervisor::Supervisor
       config_(config),
       channels_(channels),
       period_s_(1.0 / config.rate_hz),
-      axes_(rig.axes()) {
+      axes_(rig.axes()),
+      excitation_(period_s_, axes_, config.excitation) {
   if (!(config.rate_hz > 0.0) || !std::isfinite(config.rate_hz)) {
     throw std::invalid_argument("rt loop: rate_hz must be positive");
   }
@@ -359,6 +360,8 @@ void RtLoop::period(double now_s) noexcept {
   decision_ = supervisor_.update(now_s, in);
   abort_runout_calibration_off_levitated(now_s);
   end_theta_override_off_band(now_s);
+  // An excitation test starts, or stops, on this decision: before its signal is added.
+  excitation_.update(channels_.excitation_plans, decision_, now_s, channels_.excitation_records);
 
   // 3. The controller as the decision says, then the limiter. A bad sample is not fed to the
   // controller: the previous command is held (slew-limited) until the supervisor decides. A
@@ -379,15 +382,19 @@ void RtLoop::period(double now_s) noexcept {
       usable = usable && !axis_bad_[a] && !decision_.implausible_axes[a];
     }
   }
+  excitation_.add_to_controller_input(fed);
   if (usable || decision_.mode == ControllerMode::kOff) run_controller(fed);
   for (std::size_t a = 0; a < axes_; ++a) {
     if (decision_.failed_axes[a]) raw_ref_A_[a] = 0.0;
   }
+  excitation_.add_to_current(raw_ref_A_);
   if (!finite_all(raw_ref_A_, axes_)) {
     ++status_.non_finite_commands;
     notice(LoopNotice::kNonFiniteCommand, now_s, 0.0);
   }
   limit(saturated_);
+  excitation_.record(sample_.measurement.displacement_m, command_.current_ref_A, now_s,
+                     channels_.excitation_records);
 
   // 4. Out to the rig, then to the observers.
   const RigStatus write_status = rig_.write(command_);

@@ -18,6 +18,7 @@
 #include "control/controllers/controller.hpp"
 #include "daemon/rig/rig.hpp"
 #include "daemon/rt/event_queue.hpp"
+#include "daemon/rt/excitation.hpp"
 #include "daemon/rt/latency_histogram.hpp"
 #include "daemon/rt/loop_params.hpp"
 #include "daemon/rt/param_mailbox.hpp"
@@ -52,6 +53,8 @@ struct LoopConfig {
   /// (daemon/rt/realtime_policy.hpp). Off: such a levitate is refused with Reason::kNotRealtime.
   bool allow_non_realtime = false;
   RunoutCalibrationConfig runout{};
+  /// The excitation test's amplitude limits (excitation.hpp).
+  ExcitationLimits excitation{};
 };
 
 /// One period as the telemetry thread sees it.
@@ -158,6 +161,9 @@ struct LoopChannels {
   RunoutBox* runout = nullptr;  ///< null: a finished table is not published
   /// Live parameter sets into the loop, taken at a period's start; null: none come.
   LoopParamsBox* params = nullptr;
+  /// Excitation tests (excitation.hpp): plans in, their records out; null: none run.
+  ExcitationPlanBox* excitation_plans = nullptr;
+  ExcitationRing* excitation_records = nullptr;
 };
 
 class RtLoop {
@@ -260,6 +266,7 @@ class RtLoop {
   std::array<PendingNotice, kLoopNoticeKinds> notices_{};
   double runout_end_s_ = -1.0;  // a calibration's end on the loop clock; < 0: none running
   LoopParams params_{};         // the live set last taken (revision 0: the config's)
+  ExcitationTest excitation_;   // a stepped-sine test, when one runs
 
   LatencyHistogram latency_{};
   LatencyHistogram compute_{};

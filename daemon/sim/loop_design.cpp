@@ -12,12 +12,16 @@
 
 namespace ambd::daemon {
 
-std::vector<AxisLoopFigures> analyze_loops(const sim::Scenario& s, double speed_hz) {
-  const plant::Linearisable* lin = linearisable(*s.plant);
-  const auto* ctrl = dynamic_cast<const control::LinearisableController*>(s.controller.get());
-  if (lin == nullptr) throw config::ConfigError(s.path + ": this plant has no linearisation");
+std::vector<control::SampledAxisLoop> sampled_axis_loops(const plant::Plant& plant,
+                                                         const control::Controller& controller,
+                                                         double ts_s, int delay_samples,
+                                                         double speed_hz,
+                                                         const std::string& where) {
+  const plant::Linearisable* lin = linearisable(plant);
+  const auto* ctrl = dynamic_cast<const control::LinearisableController*>(&controller);
+  if (lin == nullptr) throw config::ConfigError(where + ": this plant has no linearisation");
   if (ctrl == nullptr) {
-    throw config::ConfigError(s.path + ": this controller has no frequency response");
+    throw config::ConfigError(where + ": this controller has no frequency response");
   }
   const plant::LinearModel model = lin->linearised(speed_hz);
   // Per-axis figures are meaningful only where each current drives its own axis alone.
@@ -26,21 +30,35 @@ std::vector<AxisLoopFigures> analyze_loops(const sim::Scenario& s, double speed_
   for (Eigen::Index i = 0; i < g.rows(); ++i) {
     for (Eigen::Index j = 0; j < g.cols(); ++j) {
       if (i != j && std::abs(g(i, j)) > 1e-9 * std::abs(g(i, i))) {
-        throw config::ConfigError(s.path +
+        throw config::ConfigError(where +
                                   ": the plant's axes are coupled (current of one axis moves "
                                   "another), so single-axis loop figures are not defined");
       }
     }
   }
-  std::vector<AxisLoopFigures> out;
-  const double ts = s.control_period_s();
-  for (std::size_t a = 0; a < s.plant->axes(); ++a) {
-    control::SampledAxisLoop loop(
-        model, a, [ctrl, a](double w) { return ctrl->axis_response(a, w); }, ts,
-        s.computation_delay_samples);
-    out.push_back({s.plant->axis_names()[a], control::sampled_loop_figures(loop, ts)});
+  std::vector<control::SampledAxisLoop> out;
+  for (std::size_t a = 0; a < plant.axes(); ++a) {
+    out.emplace_back(
+        model, a, [ctrl, a](double w) { return ctrl->axis_response(a, w); }, ts_s, delay_samples);
   }
   return out;
+}
+
+std::vector<AxisLoopFigures> analyze_loops(const plant::Plant& plant,
+                                           const control::Controller& controller, double ts_s,
+                                           int delay_samples, double speed_hz,
+                                           const std::string& where) {
+  const auto loops = sampled_axis_loops(plant, controller, ts_s, delay_samples, speed_hz, where);
+  std::vector<AxisLoopFigures> out;
+  for (std::size_t a = 0; a < loops.size(); ++a) {
+    out.push_back({plant.axis_names()[a], control::sampled_loop_figures(loops[a], ts_s)});
+  }
+  return out;
+}
+
+std::vector<AxisLoopFigures> analyze_loops(const sim::Scenario& s, double speed_hz) {
+  return analyze_loops(*s.plant, *s.controller, s.control_period_s(), s.computation_delay_samples,
+                       speed_hz, s.path);
 }
 
 nlohmann::json to_json(const control::LoopFigures& f) {

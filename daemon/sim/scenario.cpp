@@ -15,6 +15,7 @@
 #include "daemon/config/plant_factory.hpp"
 #include "daemon/config/plant_params.hpp"
 #include "daemon/config/supervisor_config.hpp"
+#include "daemon/sim/sensitivity_measurement.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::sim {
@@ -129,6 +130,26 @@ Scenario load_scenario(const std::string& path) {
           commands.object(i), *s.plant, s.duration_s,
           dynamic_cast<const control::CompensationControl*>(s.controller.get()),
           s.supervised.has_value()));
+    }
+    for (std::size_t i = 0; i < s.commands.size(); ++i) {
+      if (s.commands[i].kind != config::CommandKind::kMeasureSensitivity) continue;
+      const config::SensitivityRequest& q = s.commands[i].sensitivity;
+      if (!(q.to_hz < 0.45 * s.control_rate_hz)) {
+        commands.fail(i, "to_hz must be below 0.45 x the control rate (" +
+                             config::format_number(0.45 * s.control_rate_hz) + " Hz)");
+      }
+      if (sensitivity_frequencies_hz(q).size() > daemon::kMaxExcitationFrequencies) {
+        commands.fail(i, "more than " + std::to_string(daemon::kMaxExcitationFrequencies) +
+                             " frequencies: fewer points_per_decade or a narrower range");
+      }
+      if (!s.model_plant) {
+        // The design model: the same section without the rig's departures from it.
+        nlohmann::json nominal = plant_section.value();
+        nominal.erase("overrides");
+        config::ObjectReader nominal_section(plant_section.source(), nominal,
+                                             plant_section.pointer());
+        s.model_plant = daemon::make_plant(nominal_section, nullptr, s.seed, s.control_period_s());
+      }
     }
     std::stable_sort(
         s.commands.begin(), s.commands.end(),

@@ -58,6 +58,9 @@ struct Scenario {
   double control_rate_hz = 10000.0;
   int computation_delay_samples = 1;
   std::unique_ptr<plant::Plant> plant;
+  /// The params file's plant without the plant section's "overrides": the design model a
+  /// measure_sensitivity step is compared with (built only for such a step).
+  std::unique_ptr<plant::Plant> model_plant;
   std::unique_ptr<control::Controller> controller;
   std::vector<SpeedPoint> speed_profile;
   std::vector<config::TimedCommand> commands;

@@ -203,6 +203,7 @@ SimulationResult run_scenario(Scenario& s) {
         case config::CommandKind::kSetSpeed:  // the loader only accepts these with a supervisor
         case config::CommandKind::kReset:
         case config::CommandKind::kSetParams:
+        case config::CommandKind::kMeasureSensitivity:
           break;
       }
       res.events.push_back(std::move(e));
@@ -356,6 +357,7 @@ nlohmann::json to_json(const SimulationResult& r) {
   }
   j["events"] = events;
   if (r.supervised) j["supervised"] = supervised_json(*r.supervised);
+  if (!r.measurements.is_null()) j["measurements"] = r.measurements;
   return j;
 }
 

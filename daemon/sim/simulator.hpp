@@ -87,6 +87,8 @@ struct SimulationResult {
   std::vector<WindowResult> windows;
   std::vector<Event> events;
   std::optional<SupervisedSummary> supervised;
+  /// measure_sensitivity's reports (sensitivity_measurement.hpp); null: none asked for.
+  nlohmann::json measurements;
 };
 
 /// Runs the whole scenario (a supervised one through run_supervised, supervised_run.hpp).

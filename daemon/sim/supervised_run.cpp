@@ -18,6 +18,7 @@
 #include "daemon/rt/period_lateness.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "daemon/sim/report_windows.hpp"
+#include "daemon/sim/sensitivity_measurement.hpp"
 #include "supervisor/supervisor.hpp"
 
 namespace ambd::sim {
@@ -128,9 +129,13 @@ SimulationResult run_supervised(Scenario& s) {
   auto params_box = std::make_unique<daemon::LoopParamsBox>();
   daemon::LoopConfig loop_config = setup.loop;
   loop_config.rate_hz = s.control_rate_hz;
-  daemon::RtLoop loop(faulty_rig, controller, supervisor, loop_config,
-                      daemon::LoopChannels{*commands, *events, *telemetry, *status_box,
-                                           runout_box.get(), params_box.get()});
+  daemon::LoopChannels channels{*commands,   *events,          *telemetry,
+                                *status_box, runout_box.get(), params_box.get()};
+  // measure_sensitivity: its plans in, the loop's records out.
+  SensitivityMeasurements measurements;
+  channels.excitation_plans = measurements.plans();
+  channels.excitation_records = measurements.records();
+  daemon::RtLoop loop(faulty_rig, controller, supervisor, loop_config, channels);
   // set_params: the daemon's path (validation over the schedule, the mailbox), no persistence.
   const config::LiveParamValidator validator(plant, controller, s.computation_delay_samples, Ts,
                                              supervisor.schedule());
@@ -198,7 +203,10 @@ SimulationResult run_supervised(Scenario& s) {
     while (next_command < s.commands.size() && s.commands[next_command].t_s <= t + 0.5 * Ts) {
       const config::TimedCommand& c = s.commands[next_command++];
       Event e{t, "command", {{"command", c.name}}};
-      if (c.kind == config::CommandKind::kSetParams) {
+      if (c.kind == config::CommandKind::kMeasureSensitivity) {
+        e.detail["id"] = next_id;
+        measurements.start(c, next_id++, t, loop.last_sample().measurement.speed_hz);
+      } else if (c.kind == config::CommandKind::kSetParams) {
         const daemon::ParamAnswer a =
             params.change({c.params, "scenario", c.why, false},
                           loop.last_sample().measurement.speed_hz, loop.last_command().coils_on,
@@ -278,6 +286,7 @@ SimulationResult run_supervised(Scenario& s) {
     daemon::TelemetryRecord rec;
     while (telemetry->try_pop(rec)) {
     }
+    measurements.drain(res.events);
 
     const supervisor::Decision& d = loop.last_decision();
     const daemon::RigCommand& cmd = loop.last_command();
@@ -389,6 +398,7 @@ SimulationResult run_supervised(Scenario& s) {
   if (!res.ok) res.events.push_back({res.sim_time_s, "diverged", {{"reason", res.reason}}});
   res.windows = recorders.results(s, res.signal_names);
   res.supervised = std::move(sum);
+  res.measurements = measurements.report(s);
   res.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return res;
