@@ -23,13 +23,14 @@
 #include "daemon/config/live_param_validation.hpp"
 #include "daemon/config/live_params.hpp"
 #include "daemon/config/operator_script.hpp"
+#include "daemon/config/rig_factory.hpp"
 #include "daemon/records/event_log.hpp"
 #include "daemon/records/latency_reader.hpp"
 #include "daemon/records/live_param_service.hpp"
 #include "daemon/records/records.hpp"
+#include "daemon/rig/can_rig.hpp"
 #include "daemon/rig/command_record_rig.hpp"
 #include "daemon/rig/fault_rig.hpp"
-#include "daemon/rig/sim_rig.hpp"
 #include "daemon/rt/rt_loop.hpp"
 #include "daemon/start_check.hpp"
 #include "daemon/systemd_notify.hpp"
@@ -108,6 +109,9 @@ void log_event(const LoopEvent& e, std::uint64_t& overruns_logged) {
       if (e.notice == LoopNotice::kOverrun && ++overruns_logged > 10) return;
       log(kWarning, "t=" + std::to_string(e.t_s) + " s: " + std::string(to_string(e.notice)) +
                         (e.notice == LoopNotice::kOverrun ? " by " + us(e.value) : "") +
+                        (e.notice == LoopNotice::kRigEmergency
+                             ? " (reason " + std::to_string(static_cast<int>(e.value)) + ")"
+                             : "") +
                         (e.count > 1 ? " (" + std::to_string(e.count) + " periods)" : ""));
       return;
   }
@@ -228,7 +232,8 @@ int run_daemon(const RunOptions& options) {
   check_start(options);
   DaemonConfig cfg = load_daemon_config(path);
   const std::optional<double> duration_s = options.duration_s ? options.duration_s : cfg.duration_s;
-  log(kInfo, "config " + path + ": sim rig, " + std::to_string(cfg.plant->axes()) + " axes, " +
+  log(kInfo, "config " + path + ": " + (cfg.rig.backend == RigBackend::kCan ? "can" : "sim") +
+                 " rig, " + std::to_string(cfg.plant->axes()) + " axes, " +
                  std::to_string(static_cast<long>(cfg.loop.rate_hz)) + " Hz");
 
   // The records come first: a corrupt counters file or an unwritable directory stops the start
@@ -267,21 +272,24 @@ int run_daemon(const RunOptions& options) {
   const std::vector<std::string> axis_names(cfg.plant->axis_names().begin(),
                                             cfg.plant->axis_names().end());
 
-  SimRigConfig rig_config;
-  rig_config.delay_samples = cfg.computation_delay_samples;
-  SimRig sim_rig(std::move(cfg.plant), 1.0 / cfg.loop.rate_hz, rig_config);
-  // Fault injection: a rig around the rig, on its clock. The loop faults are spun in real time,
-  // so the loop's own clock sees the overruns and stalls.
-  std::unique_ptr<FaultInjector> faults;
-  std::unique_ptr<FaultRig> faulty_rig;
-  if (cfg.fault_injection_enabled && !cfg.faults.empty()) {
-    faults = std::make_unique<FaultInjector>(cfg.faults, sim_rig.axes(), cfg.seed);
-    faulty_rig = std::make_unique<FaultRig>(sim_rig, *faults,
-                                            dynamic_cast<plant::UnbalanceStep*>(&sim_rig.plant()),
-                                            FaultRigConfig{.spin_for_loop_faults = true});
+  // The rig the config names (the sim rig, or the CAN rig over its link), with fault injection
+  // around it; the loop faults are spun in real time, so the loop's own clock sees them.
+  BuiltRig built = make_rig(cfg, true);
+  if (built.faults) {
     log(kWarning, "fault injection enabled: " + std::to_string(cfg.faults.size()) + " fault(s)");
   }
-  Rig& inner_rig = faulty_rig ? static_cast<Rig&>(*faulty_rig) : sim_rig;
+  // Found and checked before anything else starts (the CAN rig: its status frame).
+  if (built.base->configure() != RigStatus::kOk) {
+    throw config::ConfigError(std::string(built.base->backend()) + " rig: " + built.base->why());
+  }
+  if (const auto* can_rig = dynamic_cast<const CanRig*>(built.base.get())) {
+    log(kInfo, std::string("can rig on ") + can_rig->link().name() + ": rig state " +
+                   std::to_string(static_cast<int>(can_rig->rig_state())) + ", dead-man " +
+                   fixed(1e3 * can_rig->dead_man_s(), 0) + " ms, hold " +
+                   std::to_string(cfg.rig.can->rig.hold_periods) + " periods, paced by " +
+                   (cfg.loop.pacing == Pacing::kRig ? "the rig's sensor frames" : "the timer"));
+  }
+  Rig& inner_rig = built.rig();
   // Outermost, so it records what the loop commanded (a fault rig's amplifier faults act after).
   std::unique_ptr<CommandRecordRig> recorded_rig;
   if (!options.rig_command_record.empty()) {
@@ -309,7 +317,7 @@ int run_daemon(const RunOptions& options) {
   auto params_box = std::make_unique<LoopParamsBox>();
   // The live parameters: the config's set, then the persisted one over it after the same
   // validation (a set that no longer validates stops the start, exit 2, before any period).
-  const config::LiveParamValidator validator(sim_rig.plant(), *cfg.controller,
+  const config::LiveParamValidator validator(built.plant(), *cfg.controller,
                                              cfg.computation_delay_samples, 1.0 / cfg.loop.rate_hz,
                                              supervisor.schedule());
   LiveParamService params(
@@ -335,7 +343,7 @@ int run_daemon(const RunOptions& options) {
   std::unique_ptr<web::Api> api;
   std::unique_ptr<web::WebServer> server;
   if (cfg.web.enabled) {
-    const plant::Plant& plant = sim_rig.plant();
+    const plant::Plant& plant = built.plant();
     server = make_web_server(
         cfg.web, path, records, api,
         web::ApiContext{

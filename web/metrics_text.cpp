@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "control/dsp/iso14839.hpp"
+#include "daemon/rig/can_receiver.hpp"
 #include "supervisor/reason.hpp"
 #include "supervisor/state.hpp"
 #include "web/bearing_planes.hpp"
@@ -207,6 +208,28 @@ std::string metrics_text(const StatusSnapshot& s, const std::vector<std::string>
          static_cast<double>(l.clock_errors));
   metric(out, "ambd_rig_deactivated", "gauge", "The rig has shut itself off (1), latched",
          l.rig_deactivated ? 1.0 : 0.0);
+  // The rig's frames (a frame-based rig: the CAN rig; zeros on the sim rig).
+  family(out, "ambd_rig_frames_total", "counter", "Frames from the rig, by the receiver's verdict");
+  for (std::size_t v = 0; v < daemon::kRigFrameVerdicts; ++v) {
+    sample(out, "ambd_rig_frames_total", static_cast<double>(l.rig.frame_verdicts[v]),
+           label("verdict", daemon::can::verdict_name(static_cast<daemon::can::Verdict>(v))));
+  }
+  metric(out, "ambd_rig_frames_lost_total", "counter",
+         "Frames lost in the gaps the sequence counters showed",
+         static_cast<double>(l.rig.frames_lost));
+  metric(out, "ambd_rig_held_samples_total", "counter",
+         "Periods with no new sample, the last one held", static_cast<double>(l.held_samples));
+  metric(out, "ambd_rig_stale_reads_total", "counter",
+         "Periods past the hold: the sample reported stale",
+         static_cast<double>(l.rig.stale_reads));
+  metric(out, "ambd_rig_heartbeat_timeouts_total", "counter",
+         "Times the rig's status frame stopped", static_cast<double>(l.rig.heartbeat_timeouts));
+  metric(out, "ambd_rig_emergencies_total", "counter",
+         "Emergency frames from the rig (it went safe by itself)",
+         static_cast<double>(l.rig.emergencies));
+  metric(out, "ambd_rig_amp_fault_axes", "gauge",
+         "The rig's amplifier faults in the last sample (bit a for axis a)",
+         static_cast<double>(l.amp_fault_axes));
   metric(out, "ambd_runout_table_valid", "gauge", "1 if the controller has a runout table",
          l.runout_valid ? 1.0 : 0.0);
 

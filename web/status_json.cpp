@@ -5,6 +5,7 @@
 
 #include "control/dsp/iso14839.hpp"
 #include "daemon/records/event_log.hpp"
+#include "daemon/rig/can_receiver.hpp"
 #include "supervisor/reason.hpp"
 #include "supervisor/state.hpp"
 #include "web/bearing_planes.hpp"
@@ -83,6 +84,27 @@ nlohmann::ordered_json status_json(const StatusSnapshot& s,
       {"notices_coalesced", l.notices_coalesced},
       {"clock_errors", l.clock_errors},
       {"rig_deactivated", l.rig_deactivated},
+  };
+  // The rig's own view: its frames' verdicts and the hold (a frame-based rig; zeros on sim).
+  const daemon::RigHealth& rig = l.rig;
+  nlohmann::ordered_json verdicts = nlohmann::ordered_json::object();
+  for (std::size_t v = 0; v < daemon::kRigFrameVerdicts; ++v) {
+    verdicts[daemon::can::verdict_name(static_cast<daemon::can::Verdict>(v))] =
+        rig.frame_verdicts[v];
+  }
+  j["rig"] = {
+      {"pacing", l.pacing == daemon::Pacing::kRig ? "rig" : "timer"},
+      {"why", l.rig_why != nullptr ? l.rig_why : ""},
+      {"held_samples", l.held_samples},
+      {"stale_reads", rig.stale_reads},
+      {"amp_fault_axes", l.amp_fault_axes},
+      {"frames", verdicts},
+      {"frames_lost", rig.frames_lost},
+      {"heartbeat_timeouts", rig.heartbeat_timeouts},
+      {"emergencies", rig.emergencies},
+      {"send_failures", rig.send_failures},
+      {"unencodable_commands", rig.unencodable_commands},
+      {"rig_state", rig.rig_state},
   };
   j["counters"] = daemon::to_json(s.counters);
   const daemon::RecordsHealth& r = s.records;

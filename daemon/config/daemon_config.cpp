@@ -7,6 +7,7 @@
 #include "daemon/config/loop_sections.hpp"
 #include "daemon/config/plant_factory.hpp"
 #include "daemon/config/plant_params.hpp"
+#include "daemon/config/rig_config.hpp"
 #include "daemon/config/supervisor_config.hpp"
 #include "supervisor/supervisor.hpp"
 
@@ -21,7 +22,6 @@ DaemonConfig load_daemon_config(const std::string& path, nlohmann::ordered_json*
   root.schema_section("daemon config");
   if (effective != nullptr) root.record_effective(*effective);
   (void)root.string("description", "");
-  (void)root.choice("rig", {"sim"}, "sim");
   c.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0, 1L << 62));
   c.computation_delay_samples =
       static_cast<int>(root.integer("computation_delay_samples", 1, 0, 16));
@@ -36,15 +36,19 @@ DaemonConfig load_daemon_config(const std::string& path, nlohmann::ordered_json*
   rt.finish();
   const double period_s = 1.0 / c.loop.rate_hz;
 
-  ObjectReader plant_section = root.object("plant");
-  c.plant = make_plant(plant_section, nullptr, c.seed, period_s);
-  const double clearance_m = plant_param(plant_section, "clearance");
-  const double amplifier_limit_A = plant_param(plant_section, "current_limit");
-  c.design_force = design_force(plant_section);
+  // The rig, and the plant the controller is designed on: the sim rig's own, or the CAN rig's
+  // design plant from its description.
+  RigAndPlant rig = read_rig_and_plant(root, c.seed, c.loop.rate_hz);
+  c.plant = std::move(rig.plant);
+  c.rig = std::move(rig.rig);
+  c.loop.pacing = c.rig.pacing;
+  const double clearance_m = rig.clearance_m;
+  const double amplifier_limit_A = rig.current_limit_A;
+  c.design_force = rig.design_force;
 
   c.controller = config::read_controller_value(root, c.plant->axes(), period_s);
-  c.supervisor = config::read_supervisor_value(root, c.plant->axes(), clearance_m,
-                                               config::rotor_accel_bound_m_per_s2(plant_section));
+  c.supervisor =
+      config::read_supervisor_value(root, c.plant->axes(), clearance_m, rig.accel_bound_m_per_s2);
   try {
     const supervisor::Supervisor check(c.supervisor);
   } catch (const std::invalid_argument& e) {
@@ -56,7 +60,8 @@ DaemonConfig load_daemon_config(const std::string& path, nlohmann::ordered_json*
   c.loop.runout.max_speed_hz = rc.number("max_speed_hz", c.loop.runout.max_speed_hz, {0.1, 100.0});
   rc.finish();
   if (root.has("duration_s")) c.duration_s = root.number("duration_s", config::kPositive);
-  config::FaultInjection faults = config::read_fault_injection(root, *c.plant, 1e6);
+  config::FaultInjection faults =
+      config::read_fault_injection(root, *c.plant, 1e6, rig.takes_unbalance);
   c.fault_injection_enabled = faults.enabled;
   c.faults = std::move(faults.faults);
   c.records = read_records_config(root);

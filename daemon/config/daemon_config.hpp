@@ -15,6 +15,7 @@
 #include "control/plant/plant.hpp"
 #include "daemon/config/design_force.hpp"
 #include "daemon/config/records_config.hpp"
+#include "daemon/config/rig_config.hpp"
 #include "daemon/config/web_config.hpp"
 #include "daemon/rig/fault_spec.hpp"
 #include "daemon/rt/rt_loop.hpp"
@@ -34,6 +35,10 @@ struct DaemonConfig {
   /// controllers and theta schedules are designed for.
   int computation_delay_samples = 1;
   LoopConfig loop{};
+  /// The rig section: backend, pacing, the CAN rig's link and protocol (rig_config.hpp).
+  RigConfig rig{};
+  /// The sim rig's plant, or the CAN rig's design plant (its description's): what the
+  /// controller, the gain validation, scripts and commands are checked against.
   std::unique_ptr<plant::Plant> plant;
   std::unique_ptr<control::Controller> controller;
   supervisor::SupervisorConfig supervisor{};

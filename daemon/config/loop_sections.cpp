@@ -28,13 +28,15 @@ void read_limiter_and_sanity(ObjectReader& root, double amplifier_limit_A, doubl
   san.finish();
 }
 
-FaultInjection read_fault_injection(ObjectReader& root, const plant::Plant& plant, double end_s) {
+FaultInjection read_fault_injection(ObjectReader& root, const plant::Plant& plant, double end_s,
+                                    bool rig_takes_unbalance) {
   FaultInjection out;
   ObjectReader fi = root.object_or_empty("fault_injection");
   out.enabled = fi.boolean("enabled", false);
   if (fi.has("faults")) {
-    out.faults = read_faults(fi.array("faults"), plant.axis_names(), end_s,
-                             dynamic_cast<const plant::UnbalanceStep*>(&plant) != nullptr);
+    out.faults = read_faults(
+        fi.array("faults"), plant.axis_names(), end_s,
+        rig_takes_unbalance && dynamic_cast<const plant::UnbalanceStep*>(&plant) != nullptr);
   }
   fi.finish();
   return out;

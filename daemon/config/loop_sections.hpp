@@ -27,9 +27,10 @@ struct FaultInjection {
   bool enabled = false;
   std::vector<daemon::FaultSpec> faults;
 };
-/// end_s: the latest fault t_s allowed.
+/// end_s: the latest fault t_s allowed. rig_takes_unbalance: unbalance steps are allowed (the
+/// sim rig's plant takes them; a real rotor does not).
 [[nodiscard]] FaultInjection read_fault_injection(ObjectReader& root, const plant::Plant& plant,
-                                                  double end_s);
+                                                  double end_s, bool rig_takes_unbalance = true);
 
 /// Refuses the keys of the older schema, naming what replaced them: a scenario's
 /// "loop" (limiter.*, sanity.*, sim_rig.motor_accel_hz_per_s) and "faults"

@@ -72,6 +72,10 @@ std::string_view to_string(LoopNotice notice) noexcept {
       return "theta_override_ended";
     case LoopNotice::kParamsRefused:
       return "params_refused";
+    case LoopNotice::kRigAmpFault:
+      return "rig_amp_fault";
+    case LoopNotice::kRigEmergency:
+      return "rig_emergency";
   }
   return "invalid";
 }

@@ -23,7 +23,7 @@ void write_raw(CanFrame& frame, const SignalSpec& signal, std::int64_t raw) noex
 /// lies outside the signal's range by more than one step (within one step it is clamped to the
 /// range: the quantisation of a value at its range's edge).
 [[nodiscard]] double to_si(const SignalSpec& signal, std::int64_t raw) noexcept;
-[[nodiscard]] bool to_raw(const SignalSpec& signal, double si_value, std::int64_t& raw) noexcept;
+[[nodiscard]] bool to_raw(const SignalSpec& signal, double si, std::int64_t& raw) noexcept;
 
 /// The frame's CRC over its data ID (the identifier, low byte then high byte, as AUTOSAR E2E
 /// profile 1's DataIDMode "both bytes") and its payload past the CRC field.

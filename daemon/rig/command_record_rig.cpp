@@ -17,7 +17,7 @@ namespace {
 
 }  // namespace
 
-CommandRecordRig::CommandRecordRig(Rig& inner, const std::string& path) : inner_(inner) {
+CommandRecordRig::CommandRecordRig(Rig& inner, const std::string& path) : ForwardingRig(inner) {
   const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) fail("open", path);
   if (::ftruncate(fd, sizeof(RigCommandRecord)) != 0) {
@@ -34,7 +34,7 @@ CommandRecordRig::CommandRecordRig(Rig& inner, const std::string& path) : inner_
     fail("mmap", path);
   }
   record_ = new (p) RigCommandRecord{};
-  record_->axes = static_cast<std::uint32_t>(inner_.axes());
+  record_->axes = static_cast<std::uint32_t>(inner.axes());
 }
 
 CommandRecordRig::~CommandRecordRig() {
@@ -49,7 +49,7 @@ RigStatus CommandRecordRig::write(const RigCommand& command) noexcept {
     r.axis_coils_on[a] = command.axis_coils_on[a] ? 1U : 0U;
   }
   r.writes = r.writes + 1;
-  return inner_.write(command);
+  return inner().write(command);
 }
 
 }  // namespace ambd::daemon

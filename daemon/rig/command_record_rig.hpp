@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <string>
 
-#include "daemon/rig/rig.hpp"
+#include "daemon/rig/forwarding_rig.hpp"
 
 namespace ambd::daemon {
 
@@ -24,7 +24,7 @@ struct RigCommandRecord {
   std::uint8_t axis_coils_on[control::kMaxAxes] = {};
 };
 
-class CommandRecordRig final : public Rig {
+class CommandRecordRig final : public ForwardingRig {
  public:
   /// Borrows inner. Creates or truncates path and maps it; throws std::system_error naming it.
   CommandRecordRig(Rig& inner, const std::string& path);
@@ -32,16 +32,10 @@ class CommandRecordRig final : public Rig {
   CommandRecordRig& operator=(const CommandRecordRig&) = delete;
   ~CommandRecordRig() override;
 
-  [[nodiscard]] std::size_t axes() const noexcept override { return inner_.axes(); }
-  RigStatus read(RigSample& sample) noexcept override { return inner_.read(sample); }
   /// Records the command, then passes it on.
   RigStatus write(const RigCommand& command) noexcept override;
-  [[nodiscard]] RigHealth health() const noexcept override { return inner_.health(); }
-  [[nodiscard]] const char* backend() const noexcept override { return inner_.backend(); }
-  [[nodiscard]] double time_s() const noexcept override { return inner_.time_s(); }
 
  private:
-  Rig& inner_;
   RigCommandRecord* record_ = nullptr;  // the mapping
 };
 

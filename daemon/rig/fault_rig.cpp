@@ -17,7 +17,7 @@ void spin_for(double seconds) noexcept {
 
 FaultRig::FaultRig(Rig& inner, FaultInjector& faults, plant::UnbalanceStep* unbalance,
                    const FaultRigConfig& config)
-    : inner_(inner), faults_(faults), unbalance_(unbalance), config_(config) {
+    : ForwardingRig(inner), faults_(faults), unbalance_(unbalance), config_(config) {
   if (faults.axes() != inner.axes()) {
     throw std::invalid_argument("fault rig: the faults are for another number of axes");
   }
@@ -30,8 +30,8 @@ FaultRig::FaultRig(Rig& inner, FaultInjector& faults, plant::UnbalanceStep* unba
 }
 
 RigStatus FaultRig::read(RigSample& sample) noexcept {
-  faults_.begin_period(inner_.time_s());
-  const RigStatus status = inner_.read(sample);
+  faults_.begin_period(inner().time_s());
+  const RigStatus status = inner().read(sample);
   if (status == RigStatus::kDeactivate) return status;
   faults_.corrupt(sample.measurement);
   if (config_.spin_for_loop_faults) {
@@ -52,7 +52,7 @@ RigStatus FaultRig::write(const RigCommand& command) noexcept {
   if (u.changed && unbalance_ != nullptr) {
     (void)unbalance_->set_added_unbalance(u.eccentricity_m, u.phase_rad);
   }
-  return inner_.write(faulted);
+  return inner().write(faulted);
 }
 
 }  // namespace ambd::daemon

@@ -15,7 +15,7 @@
 // Real-time safe: read() and write() allocate nothing (the injector is allocated up front).
 #include "control/plant/unbalance_step.hpp"
 #include "daemon/rig/fault_injector.hpp"
-#include "daemon/rig/rig.hpp"
+#include "daemon/rig/forwarding_rig.hpp"
 
 namespace ambd::daemon {
 
@@ -23,27 +23,22 @@ struct FaultRigConfig {
   bool spin_for_loop_faults = false;  ///< see the header comment
 };
 
-class FaultRig final : public Rig {
+class FaultRig final : public ForwardingRig {
  public:
   /// Borrows all three; they must outlive it. unbalance: where unbalance steps go (null: a rig
   /// without one; the loaders refuse such faults, and this throws std::invalid_argument).
   FaultRig(Rig& inner, FaultInjector& faults, plant::UnbalanceStep* unbalance,
            const FaultRigConfig& config = {});
 
-  [[nodiscard]] std::size_t axes() const noexcept override { return inner_.axes(); }
   /// The faults active at the wrapped rig's time are found, then its sample read and corrupted.
   RigStatus read(RigSample& sample) noexcept override;
   /// The command with the amplifier faults applied goes to the wrapped rig (after the unbalance
   /// the active steps add, if it changed).
   RigStatus write(const RigCommand& command) noexcept override;
-  [[nodiscard]] RigHealth health() const noexcept override { return inner_.health(); }
-  [[nodiscard]] const char* backend() const noexcept override { return inner_.backend(); }
-  [[nodiscard]] double time_s() const noexcept override { return inner_.time_s(); }
 
   [[nodiscard]] const FaultInjector& faults() const noexcept { return faults_; }
 
  private:
-  Rig& inner_;
   FaultInjector& faults_;
   plant::UnbalanceStep* unbalance_;
   FaultRigConfig config_;

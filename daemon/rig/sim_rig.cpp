@@ -41,6 +41,8 @@ RigStatus SimRig::read(RigSample& sample) noexcept {
   sample.measurement = plant_->sample();
   sample.seq = ++seq_;
   sample.flagged_stale = false;
+  sample.time_s = plant_->time_s();
+  sample.age_periods = 0;
   plant_->signals(signals_);
   sample.has_plant_force = !signals_.empty();
   for (std::size_t a = 0; a < control::kMaxAxes; ++a) {

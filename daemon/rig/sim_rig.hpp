@@ -42,6 +42,8 @@ class SimRig final : public Rig {
   [[nodiscard]] const char* backend() const noexcept override { return "sim"; }
   /// The plant's simulated time: one period per write().
   [[nodiscard]] double time_s() const noexcept override { return plant_->time_s(); }
+  /// The plant is stepped by the loop's writes: a late period is late for it too.
+  [[nodiscard]] bool requires_realtime() const noexcept override { return false; }
 
   /// Real-time safe: impose the rotor speed (a scenario's speed profile); nullopt: the motor
   /// follows the command's setpoint again.

@@ -24,9 +24,14 @@ enum class LoopNotice : std::uint8_t {
   /// A live parameter set's gains were refused by the controller (value: its revision): the
   /// validation off the RT thread should have caught it; the old gains stay.
   kParamsRefused,
+  /// The rig reports an amplifier fault (value: the faulted axes, bit a for axis a).
+  kRigAmpFault,
+  /// The rig went to its safe state by itself (value: the DBC's Reason code, Rig::why()
+  /// names it); the loop latches the deactivation.
+  kRigEmergency,
 };
-inline constexpr std::size_t kLoopNoticeKinds = 8;
-static_assert(static_cast<std::size_t>(LoopNotice::kParamsRefused) + 1 == kLoopNoticeKinds);
+inline constexpr std::size_t kLoopNoticeKinds = 10;
+static_assert(static_cast<std::size_t>(LoopNotice::kRigEmergency) + 1 == kLoopNoticeKinds);
 
 /// One record of the event queue. Trivially copyable, fixed size.
 struct LoopEvent {

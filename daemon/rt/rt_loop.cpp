@@ -314,16 +314,33 @@ void RtLoop::period(double now_s) noexcept {
   // 0. A new live parameter set is taken whole, before anything of this period runs.
   take_params();
   // 1. The rig's sample, and whether it can be trusted.
+  // A held sample (no new one yet, within the rig's hold) is not a bad one: the supervisor
+  // judges it as it stands, and the controller is not stepped on it (its command holds).
   const RigStatus read_status = rig_.read(sample_);
-  const bool stale = sample_is_bad(sample_) || read_status != RigStatus::kOk;
+  const bool held = read_status == RigStatus::kNoNewSample && !sample_.flagged_stale;
+  const bool stale = (sample_is_bad(sample_) && !held) ||
+                     (read_status != RigStatus::kOk && read_status != RigStatus::kNoNewSample);
   bool bad = stale;
   for (std::size_t a = 0; a < axes_; ++a) bad = bad || axis_bad_[a];
+  if (read_status == RigStatus::kDeactivate && !rig_deactivated_) {
+    notice(LoopNotice::kRigEmergency, now_s, static_cast<double>(rig_.health().emergency_reason));
+    status_.rig_why = rig_.why();
+  }
   rig_deactivated_ = rig_deactivated_ || read_status == RigStatus::kDeactivate;
-  if (read_status != RigStatus::kOk) {
+  if (read_status == RigStatus::kError || read_status == RigStatus::kDeactivate) {
     ++status_.rig_errors;
     notice(LoopNotice::kRigReadFailed, now_s, static_cast<double>(read_status));
   }
+  if (held) ++status_.held_samples;
   if (bad) ++status_.bad_samples;
+  std::uint32_t amp_faults = 0;
+  for (std::size_t a = 0; a < axes_; ++a) {
+    if (sample_.amp_fault[a]) amp_faults |= 1U << a;
+  }
+  if (amp_faults != 0 && amp_faults != amp_fault_axes_) {
+    notice(LoopNotice::kRigAmpFault, now_s, static_cast<double>(amp_faults));
+  }
+  amp_fault_axes_ = amp_faults;
   have_seq_ = true;
   last_seq_ = sample_.seq;
 
@@ -345,7 +362,8 @@ void RtLoop::period(double now_s) noexcept {
     ++status_.commands_taken;
     const bool calibrating = runout_end_s_ >= 0.0;
     if (command.type == CommandType::kLevitate &&
-        !levitation_permitted(rig_.backend(), status_.realtime, config_.allow_non_realtime)) {
+        !levitation_permitted(rig_.requires_realtime(), status_.realtime,
+                              config_.allow_non_realtime)) {
       reply(command, supervisor::Reason::kNotRealtime, now_s);
     } else if (command.type == CommandType::kCalibrateRunout) {
       start_runout_calibration(command, now_s);
@@ -366,7 +384,7 @@ void RtLoop::period(double now_s) noexcept {
   // is as bad as one the sanity check refused.
   // The axes the supervisor has given up (their coils off) do not count: the controller sees
   // them at their reference, so a coupled controller's other outputs stay finite.
-  bool usable = !stale;
+  bool usable = !stale && !held;
   control::Measurement fed = sample_.measurement;
   for (std::size_t a = 0; a < axes_; ++a) {
     if (decision_.failed_axes[a]) {
@@ -391,6 +409,10 @@ void RtLoop::period(double now_s) noexcept {
 
   // 4. Out to the rig, then to the observers.
   const RigStatus write_status = rig_.write(command_);
+  if (write_status == RigStatus::kDeactivate && !rig_deactivated_) {
+    notice(LoopNotice::kRigEmergency, now_s, static_cast<double>(rig_.health().emergency_reason));
+    status_.rig_why = rig_.why();
+  }
   rig_deactivated_ = rig_deactivated_ || write_status == RigStatus::kDeactivate;
   if (write_status != RigStatus::kOk) {
     ++status_.rig_errors;
@@ -442,6 +464,10 @@ void RtLoop::publish_status() noexcept {
   s.telemetry_dropped = channels_.telemetry.dropped();
   s.events_dropped = channels_.events.dropped();
   s.rig_deactivated = rig_deactivated_;
+  if (rig_deactivated_) s.rig_why = rig_.why();  // a rig may learn its reason a frame later
+  s.amp_fault_axes = amp_fault_axes_;
+  s.pacing = config_.pacing;
+  s.rig = rig_.health();
   s.theta_valid = notch_theta_valid_;
   s.theta_rad = notch_theta_rad_;
   s.theta_override = params_.theta_override.active;
@@ -481,13 +507,22 @@ void RtLoop::run(const std::atomic<bool>& stop) {
                  "<4>ambd: running WITHOUT real-time guarantees (SCHED_OTHER%s); fine for the "
                  "sim rig, not for a real one\n",
                  rt.memory_locked ? ", memory locked" : ", memory not locked");
-    if (!levitation_permitted(rig_.backend(), false, config_.allow_non_realtime)) {
+    if (!levitation_permitted(rig_.requires_realtime(), false, config_.allow_non_realtime)) {
       std::fprintf(stderr,
                    "<3>ambd: %s rig without real time: levitate will be refused "
                    "(rt.allow_non_realtime is false)\n",
                    rig_.backend());
     }
   }
+  // The rig's lifecycle: active from here to the end of run(). A rig that cannot be
+  // activated is as one that shut itself off: the supervisor faults at once.
+  if (rig_.activate() != RigStatus::kOk) {
+    std::fprintf(stderr, "<3>ambd: the %s rig could not be activated: %s\n", rig_.backend(),
+                 rig_.why());
+    rig_deactivated_ = true;
+    status_.rig_why = rig_.why();
+  }
+  const bool rig_paced = config_.pacing == Pacing::kRig && rig_.can_pace();
   status_.running = true;
   publish_status();
 
@@ -498,10 +533,19 @@ void RtLoop::run(const std::atomic<bool>& stop) {
   timespec deadline = start;
   while (!stop.load(std::memory_order_acquire)) {
     add_ns(deadline, period_ns);
-    int err;
-    do {
-      err = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
-    } while (err == EINTR);
+    int err = 0;
+    if (rig_paced) {
+      // Clocked by the rig's sensor frame: the period starts when it has come, or half a
+      // period past its due time (a lost frame: the rig holds its last sample). The deadline
+      // then moves to the frame, so the rig's clock sets the rate and the two cannot beat.
+      const std::int64_t due_ns =
+          static_cast<std::int64_t>(deadline.tv_sec) * kNsPerS + deadline.tv_nsec;
+      if (rig_.wait_for_sample(due_ns + period_ns / 2)) deadline = monotonic_now();
+    } else {
+      do {
+        err = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr);
+      } while (err == EINTR);
+    }
     const timespec woke = monotonic_now();
     // The wait failed (EINVAL, EFAULT: nothing a running loop recovers from by itself): the
     // period runs unpaced, so it counts as an overrun, and a run of them is the supervisor's
@@ -524,6 +568,7 @@ void RtLoop::run(const std::atomic<bool>& stop) {
     for (long m = 0; m < lateness.skipped; ++m) add_ns(deadline, period_ns);
   }
   open_coils();
+  (void)rig_.deactivate();
   status_.running = false;
   publish_status();
 }

@@ -52,6 +52,10 @@ struct LoopConfig {
   /// (daemon/rt/realtime_policy.hpp). Off: such a levitate is refused with Reason::kNotRealtime.
   bool allow_non_realtime = false;
   RunoutCalibrationConfig runout{};
+  /// What clocks the periods (rig.hpp): the loop's timer, or the rig's sensor frames (a rig
+  /// that can_pace()); with kRig a period whose frame has not come by half a period past its
+  /// due time runs on the held sample.
+  Pacing pacing = Pacing::kTimer;
 };
 
 /// One period as the telemetry thread sees it.
@@ -132,6 +136,15 @@ struct LoopStatus {
   std::uint64_t clock_errors = 0;
   /// The rig said it has shut itself off (RigStatus::kDeactivate); latched.
   bool rig_deactivated = false;
+  /// Rig::why() when it did (a string with static storage, or one the rig keeps: "" if none).
+  const char* rig_why = "";
+  /// Reads that handed back the last sample, held (RigStatus::kNoNewSample).
+  std::uint64_t held_samples = 0;
+  /// The rig's amplifier faults in the last sample (bit a for axis a).
+  std::uint32_t amp_fault_axes = 0;
+  Pacing pacing = Pacing::kTimer;
+  /// The rig's own counters (frame verdicts, heartbeat, emergencies: RigHealth).
+  RigHealth rig{};
   // The live parameters (loop_params.hpp).
   std::uint64_t params_revision = 0;  ///< the set in effect
   /// CLOCK_MONOTONIC [s] when the loop took that set (0: the start's), for the hand-over's time.
@@ -249,7 +262,8 @@ class RtLoop {
   RigCommand command_{};
   std::array<bool, control::kMaxAxes> saturated_{};
   std::uint32_t overrun_streak_ = 0;
-  bool rig_deactivated_ = false;    // latched: the rig said it will not come back
+  bool rig_deactivated_ = false;  // latched: the rig said it will not come back
+  std::uint32_t amp_fault_axes_ = 0;
   bool notch_theta_valid_ = false;  // the notch was given a theta this period
   double notch_theta_rad_ = 0.0;
   struct PendingNotice {

@@ -1,7 +1,7 @@
-// Issue 5's rule: without real-time scheduling a real rig (any backend but "sim") refuses to
+// Issue 5's rule: without real-time scheduling a real rig (Rig::requires_realtime()) refuses to
 // levitate unless the config says rt.allow_non_realtime; the sim rig levitates anyway. The rig
-// here is the sim rig's plant behind a test double that reports another backend, so the RT loop
-// cannot tell it from hardware.
+// here is the sim rig's plant behind a test double that says it is hardware (any backend named
+// other than "sim"), so the RT loop cannot tell it from hardware.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -33,11 +34,10 @@ using supervisor::OperatorCommand;
 using supervisor::Reason;
 using supervisor::State;
 
-static_assert(levitation_permitted("sim", false, false));
-static_assert(levitation_permitted("can", true, false));
-static_assert(levitation_permitted("can", false, true));
-static_assert(!levitation_permitted("can", false, false));
-static_assert(!levitation_permitted("", false, false));
+static_assert(levitation_permitted(false, false, false));
+static_assert(levitation_permitted(true, true, false));
+static_assert(levitation_permitted(true, false, true));
+static_assert(!levitation_permitted(true, false, false));
 
 const std::string kConfig = ambd::test::repo_path("config/ambd.json");
 
@@ -51,6 +51,9 @@ class HardwareLikeRig final : public Rig {
   [[nodiscard]] RigHealth health() const noexcept override { return sim_.health(); }
   [[nodiscard]] const char* backend() const noexcept override { return backend_; }
   [[nodiscard]] double time_s() const noexcept override { return sim_.time_s(); }
+  [[nodiscard]] bool requires_realtime() const noexcept override {
+    return std::string_view(backend_) != "sim" || sim_.requires_realtime();
+  }
 
  private:
   SimRig& sim_;

@@ -37,6 +37,7 @@ class StatusRig final : public Rig {
   RigHealth health() const noexcept override { return inner_.health(); }
   const char* backend() const noexcept override { return inner_.backend(); }
   double time_s() const noexcept override { return inner_.time_s(); }
+  bool requires_realtime() const noexcept override { return inner_.requires_realtime(); }
 
   RigStatus read_status = RigStatus::kOk;
   RigStatus write_status = RigStatus::kOk;

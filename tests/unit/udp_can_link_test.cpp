@@ -14,6 +14,7 @@
 #include "daemon/rig/cannelloni_format.hpp"
 #include "daemon/rig/monotonic_clock.hpp"
 #include "daemon/rig/udp_can_link.hpp"
+#include "tests/loopback_udp_peer.hpp"
 
 namespace ambd::daemon::can {
 namespace {
@@ -23,39 +24,7 @@ std::int64_t now_ns() {
   return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
-// A bound loopback UDP socket: the far end.
-struct Peer {
-  int fd = -1;
-  std::uint16_t port = 0;
-  Peer() {
-    fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-    socklen_t len = sizeof a;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    port = ntohs(a.sin_port);
-    timeval tv{.tv_sec = 2, .tv_usec = 0};
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  }
-  ~Peer() { ::close(fd); }
-  void send_to(std::uint16_t to, const std::vector<std::uint8_t>& bytes) const {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    a.sin_port = htons(to);
-    ASSERT_EQ(
-        ::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a),
-        static_cast<ssize_t>(bytes.size()));
-  }
-  std::vector<std::uint8_t> receive() const {
-    std::vector<std::uint8_t> b(4096);
-    const ssize_t n = ::recv(fd, b.data(), b.size(), 0);
-    b.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
-    return b;
-  }
-};
+using Peer = ambd::test::LoopbackUdpPeer;
 
 CanFrame frame(std::uint32_t id, std::uint8_t length, bool fd, std::uint8_t first) {
   CanFrame f;
