@@ -13,13 +13,6 @@ namespace {
 using can::Field;
 using can::index;
 
-constexpr std::int64_t kNsPerS = 1'000'000'000;
-
-std::int64_t now_ns() noexcept {
-  const timespec t = monotonic_now();
-  return static_cast<std::int64_t>(t.tv_sec) * kNsPerS + t.tv_nsec;
-}
-
 std::int64_t ns_of(double seconds) noexcept {
   return static_cast<std::int64_t>(std::llround(seconds * 1e9));
 }
@@ -67,7 +60,7 @@ CanRig::CanRig(std::unique_ptr<can::CanLink> link, const CanRigConfig& config)
                               .max_displacement_rate_m_per_s = config.max_displacement_rate_m_per_s,
                               .max_speed_rate_hz_per_s = config.max_speed_rate_hz_per_s}),
       transmitter_(config.variant, can::Node::kAmbd, config.axes),
-      origin_ns_(now_ns()) {
+      origin_ns_(monotonic_ns()) {
   if (!link_) throw std::invalid_argument("can rig: no link");
   if (config.hold_periods > 1000) throw std::invalid_argument("can rig: hold_periods > 1000");
   if (!(config.heartbeat_timeout_s > 0.0) || !(config.configure_timeout_s > 0.0)) {
@@ -93,7 +86,7 @@ CanRig::CanRig(std::unique_ptr<can::CanLink> link, const CanRigConfig& config)
 }
 
 double CanRig::time_s() const noexcept {
-  return static_cast<double>(now_ns() - origin_ns_) * 1e-9;
+  return static_cast<double>(monotonic_ns() - origin_ns_) * 1e-9;
 }
 
 void CanRig::set_why(const char* text) noexcept {
@@ -151,12 +144,12 @@ bool CanRig::fresh(bool displacement_only) const noexcept {
 }
 
 RigStatus CanRig::configure() noexcept {
-  const std::int64_t deadline_ns = now_ns() + ns_of(config_.configure_timeout_s);
+  const std::int64_t deadline_ns = monotonic_ns() + ns_of(config_.configure_timeout_s);
   const std::uint64_t before = status_frames_;
   while (status_frames_ == before) {
     drain();
     if (status_frames_ != before) break;
-    if (!link_->wait_for_frame(deadline_ns) && now_ns() >= deadline_ns) {
+    if (!link_->wait_for_frame(deadline_ns) && monotonic_ns() >= deadline_ns) {
       drain();
       if (status_frames_ != before) break;
       char text[160];
@@ -179,7 +172,7 @@ RigStatus CanRig::activate() noexcept {
   age_ = 0;
   have_sample_ = false;
   // The heartbeat is judged from now: a status frame before activation counts as one.
-  if (last_status_ns_ == 0) last_status_ns_ = now_ns();
+  if (last_status_ns_ == 0) last_status_ns_ = monotonic_ns();
   return RigStatus::kOk;
 }
 
@@ -237,7 +230,7 @@ RigStatus CanRig::read(RigSample& sample) noexcept {
   }
   sample.amp_fault = held_.amp_fault;
   const bool late_heartbeat =
-      active_ && now_ns() - last_status_ns_ > ns_of(config_.heartbeat_timeout_s);
+      active_ && monotonic_ns() - last_status_ns_ > ns_of(config_.heartbeat_timeout_s);
   if (late_heartbeat && !heartbeat_lost_) {
     heartbeat_lost_ = true;
     ++health_.heartbeat_timeouts;
@@ -293,7 +286,7 @@ bool CanRig::wait_for_sample(std::int64_t deadline_ns) noexcept {
     drain();
     if (fresh(false)) return true;
     // By the deadline whatever comes: a flood of other frames must not hold the period.
-    if (!link_->wait_for_frame(deadline_ns) || now_ns() >= deadline_ns) {
+    if (!link_->wait_for_frame(deadline_ns) || monotonic_ns() >= deadline_ns) {
       drain();
       return fresh(true);
     }

@@ -4,6 +4,7 @@
 // lowest room that reads a clock (a rig timestamps its samples), so that all of them share it.
 // Real-time safe: clock_gettime on CLOCK_MONOTONIC neither blocks nor allocates.
 #include <time.h>
+#include <cstdint>
 
 namespace ambd::daemon {
 
@@ -16,6 +17,12 @@ namespace ambd::daemon {
 /// A timespec in seconds.
 [[nodiscard]] inline double seconds_of(const timespec& t) noexcept {
   return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_nsec) * 1e-9;
+}
+
+/// CLOCK_MONOTONIC now [ns]: the CAN links' and the CAN rig's deadlines and receive times.
+[[nodiscard]] inline std::int64_t monotonic_ns() noexcept {
+  const timespec t = monotonic_now();
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
 }
 
 /// CLOCK_MONOTONIC now [s].

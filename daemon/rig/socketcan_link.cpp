@@ -28,10 +28,6 @@ std::int64_t ns_of(const timespec& t) noexcept {
   return static_cast<std::int64_t>(t.tv_sec) * kNsPerS + t.tv_nsec;
 }
 
-std::int64_t now_ns() noexcept {
-  return ns_of(monotonic_now());
-}
-
 // The error classes that change what health() says; bus errors (arbitration lost, protocol
 // violations, no ACK) are not subscribed: on a noisy bus they would wake the loop for each.
 constexpr can_err_mask_t kErrorMask =
@@ -230,7 +226,7 @@ bool SocketCanLink::fill_pending() noexcept {
     // once at open: a step or slew of the wall clock (NTP, an operator) since open then shifts
     // no timestamp; only one between the arrival and this read could, and the clamp below
     // keeps even that from making a frame younger than its read.
-    const std::int64_t read_ns = now_ns();
+    const std::int64_t read_ns = monotonic_ns();
     std::int64_t rx_ns = read_ns;
     for (cmsghdr* c = CMSG_FIRSTHDR(&message); c != nullptr; c = CMSG_NXTHDR(&message, c)) {
       if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS &&
@@ -268,7 +264,7 @@ LinkStatus SocketCanLink::receive(ReceivedFrame& out) noexcept {
 bool SocketCanLink::wait_for_frame(std::int64_t deadline_ns) noexcept {
   for (;;) {
     if (fill_pending()) return true;
-    const std::int64_t left_ns = deadline_ns - now_ns();
+    const std::int64_t left_ns = deadline_ns - monotonic_ns();
     if (left_ns <= 0) return false;
     pollfd p{.fd = fd_, .events = POLLIN, .revents = 0};
     const timespec timeout{.tv_sec = static_cast<time_t>(left_ns / kNsPerS),

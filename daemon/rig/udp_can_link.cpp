@@ -27,11 +27,6 @@ sockaddr_in address_of(const UdpEndpoint& endpoint, const char* what) {
   return a;
 }
 
-std::int64_t now_ns() noexcept {
-  const timespec t = monotonic_now();
-  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
 }  // namespace
 
 UdpCanLink::UdpCanLink(const UdpLinkConfig& config) {
@@ -99,7 +94,7 @@ bool UdpCanLink::read_datagram() noexcept {
     buffer_bytes_ = static_cast<std::size_t>(n);
     reader_ =
         cannelloni::DatagramReader(std::span<const std::uint8_t>(buffer_.data(), buffer_bytes_));
-    datagram_time_ns_ = now_ns();
+    datagram_time_ns_ = monotonic_ns();
     reading_ = true;
     return true;
   }
@@ -131,7 +126,7 @@ LinkStatus UdpCanLink::receive(ReceivedFrame& out) noexcept {
 bool UdpCanLink::wait_for_frame(std::int64_t deadline_ns) noexcept {
   for (;;) {
     if (reading_) return true;  // frames left in the datagram being read
-    const std::int64_t left_ns = deadline_ns - now_ns();
+    const std::int64_t left_ns = deadline_ns - monotonic_ns();
     if (left_ns <= 0) return false;
     pollfd p{.fd = fd_, .events = POLLIN, .revents = 0};
     const timespec timeout{.tv_sec = static_cast<time_t>(left_ns / 1'000'000'000),
